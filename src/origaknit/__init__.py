@@ -1,0 +1,49 @@
+"""origaknit: compile origami crease patterns into knit charts for folding fabric.
+
+Library first::
+
+    import origaknit
+    chart = origaknit.compile("miura.svg", gauge="3.2x4.1")
+    print(chart.width, chart.height, chart.counts())
+
+Heavy modules load on first use, so ``origaknit --help`` answers fast.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+__version__ = "0.1.0"
+
+if TYPE_CHECKING:
+    from .chart import Chart, read_chart
+    from .compiler import compile
+    from .errors import OrigaknitError
+    from .gauge import Gauge
+    from .model import Crease, CreasePattern
+
+_LAZY = {
+    "compile": "compiler",
+    "Chart": "chart",
+    "read_chart": "chart",
+    "Gauge": "gauge",
+    "Crease": "model",
+    "CreasePattern": "model",
+    "OrigaknitError": "errors",
+    "read_pattern": "io",
+    "load_rules": "rules",
+    "write_outputs": "emit",
+}
+
+__all__ = ["__version__", *_LAZY]
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'origaknit' has no attribute {name!r}")
+    from importlib import import_module
+
+    value = getattr(import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value

@@ -1,0 +1,186 @@
+"""The knit chart: stitch, yarn and unit layers over the grid, and its public JSON form.
+
+Layers are (rows, stitches) arrays of single ASCII codes; row 0 is row 1, the first row
+knitted (bottom), column 0 is stitch 1 counted from the left as seen from the front.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import OrigaknitError
+from .gauge import Gauge
+
+KNIT, PURL, TUCK, LEFT_TWIST, RIGHT_TWIST, NO_STITCH = "k", "p", "t", "l", "r", "."
+MAIN, FUSIBLE, NO_YARN = "a", "f", "."
+UNIT_FIRST, UNIT_SECOND, NO_UNIT = "1", "2", "."
+
+STITCH_NAMES = {
+    KNIT: "knit",
+    PURL: "purl",
+    TUCK: "tuck (2 cells tall: tuck row, then the row that knits both loops off)",
+    LEFT_TWIST: "left twist (2 cells wide)",
+    RIGHT_TWIST: "right twist (2 cells wide)",
+    NO_STITCH: "no stitch (outside the sheet)",
+}
+YARN_NAMES = {
+    MAIN: "main yarn only",
+    FUSIBLE: "main yarn + heat-fusible yarn held together",
+    NO_YARN: "none",
+}
+UNIT_NAMES = {
+    UNIT_FIRST: "first cell of a 2-cell unit (lower cell of a tuck, left cell of a twist pair)",
+    UNIT_SECOND: "second cell of a 2-cell unit (upper cell of a tuck, right cell of a twist pair)",
+    NO_UNIT: "not part of a unit",
+}
+STITCH_CODES = tuple(STITCH_NAMES)
+FORMAT = "origaknit.chart"
+VERSION = 1
+
+
+@dataclass(frozen=True)
+class Join:
+    """A join (J) edge, to be seamed, in chart coordinates: stitches from the left edge and
+    rows from the bottom edge (continuous: 0 is the sheet's left/bottom edge)."""
+
+    source: str
+    start: tuple[float, float]
+    end: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class Chart:
+    """What the compiler produces and every emitter consumes."""
+
+    source: str
+    gauge: Gauge
+    stitches: np.ndarray
+    yarns: np.ndarray
+    units: np.ndarray
+    joins: tuple[Join, ...] = ()
+    sheet_mm: tuple[float, float] = (0.0, 0.0)
+    warnings: tuple[str, ...] = ()
+    #: (rows, stitches) int32: index into ``crease_sources`` of the crease behind each cell, -1
+    crease_index: np.ndarray | None = field(default=None, compare=False, repr=False)
+    crease_sources: tuple[str, ...] = field(default=(), compare=False, repr=False)
+
+    @property
+    def width(self) -> int:
+        """Stitches per row (needles in work)."""
+        return int(self.stitches.shape[1])
+
+    @property
+    def height(self) -> int:
+        """Rows (carriage passes of knitting)."""
+        return int(self.stitches.shape[0])
+
+    def counts(self) -> dict[str, int]:
+        """Cells per stitch code, plus ``fusible`` (knit cells with the fusible yarn)."""
+        flat = self.stitches.ravel()
+        out = {code: int(np.count_nonzero(flat == code)) for code in STITCH_CODES}
+        out["fusible"] = int(np.count_nonzero(self.yarns == FUSIBLE))
+        return out
+
+    def explain(self, row: int, stitch: int) -> str:
+        """Why cell (row, stitch), both counted from 1, holds its stitch."""
+        if not (1 <= row <= self.height and 1 <= stitch <= self.width):
+            raise IndexError(f"row {row}, stitch {stitch} is outside the {self.width} x "
+                             f"{self.height} chart")
+        code = str(self.stitches[row - 1, stitch - 1])
+        text = f"row {row}, stitch {stitch}: {STITCH_NAMES[code].split(' (')[0]}"
+        if self.crease_index is not None:
+            index = int(self.crease_index[row - 1, stitch - 1])
+            if index >= 0:
+                return f"{text}, from {self.crease_sources[index]}"
+        return f"{text}, panel"
+
+    def to_dict(self) -> dict[str, Any]:
+        """The public chart document (format origaknit.chart, version 1)."""
+        return {
+            "format": FORMAT,
+            "version": VERSION,
+            "source": self.source,
+            "gauge": {"stitches_per_cm": self.gauge.stitches_per_cm,
+                      "rows_per_cm": self.gauge.rows_per_cm},
+            "size": {"stitches": self.width, "rows": self.height},
+            "sheet_mm": {"width": round(self.sheet_mm[0], 3), "height": round(self.sheet_mm[1], 3)},
+            "stitches": _rows(self.stitches),
+            "yarns": _rows(self.yarns),
+            "units": _rows(self.units),
+            "joins": [
+                {"source": j.source,
+                 "from": {"stitch": round(j.start[0], 3), "row": round(j.start[1], 3)},
+                 "to": {"stitch": round(j.end[0], 3), "row": round(j.end[1], 3)}}
+                for j in self.joins
+            ],
+            "warnings": list(self.warnings),
+            "legend": {"stitches": STITCH_NAMES, "yarns": YARN_NAMES, "units": UNIT_NAMES},
+        }
+
+    def to_json(self) -> str:
+        """Canonical text: fixed key order, one chart row per line, no timestamps."""
+        return json.dumps(self.to_dict(), indent=1, ensure_ascii=False) + "\n"
+
+    @classmethod
+    def from_dict(cls, doc: Mapping[str, Any], *, where: str = "chart") -> Chart:
+        """Read a chart document back (the inverse of :meth:`to_dict`)."""
+        try:
+            if doc.get("format") != FORMAT:
+                raise OrigaknitError(f"not an {FORMAT} document", source=where)
+            if int(doc.get("version", 0)) > VERSION:
+                raise OrigaknitError(
+                    f"chart version {doc['version']} is newer than this origaknit reads "
+                    f"({VERSION}); upgrade origaknit", source=where)
+            width, height = int(doc["size"]["stitches"]), int(doc["size"]["rows"])
+            layers = [_grid(doc[key], width, height, key, where)
+                      for key in ("stitches", "yarns", "units")]
+            joins = tuple(
+                Join(j["source"], (float(j["from"]["stitch"]), float(j["from"]["row"])),
+                     (float(j["to"]["stitch"]), float(j["to"]["row"])))
+                for j in doc.get("joins", [])
+            )
+            sheet = doc.get("sheet_mm") or {}
+            gauge = Gauge(float(doc["gauge"]["stitches_per_cm"]), float(doc["gauge"]["rows_per_cm"]))
+            return cls(str(doc.get("source", "")), gauge, *layers, joins=joins,
+                       sheet_mm=(float(sheet.get("width", 0)), float(sheet.get("height", 0))),
+                       warnings=tuple(doc.get("warnings", ())))
+        except (KeyError, TypeError, ValueError, AttributeError) as exc:
+            raise OrigaknitError(f"malformed chart document ({exc})", source=where) from None
+
+
+def read_chart(path: str | Path) -> Chart:
+    """Load a ``<stem>.chart.json`` file."""
+    path = Path(path)
+    try:
+        doc = json.loads(path.read_text("utf-8"))
+    except FileNotFoundError:
+        raise OrigaknitError("no such file", source=str(path)) from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise OrigaknitError(f"cannot read chart JSON: {exc}", source=str(path)) from None
+    if not isinstance(doc, dict):
+        raise OrigaknitError("not a chart document", source=str(path))
+    return Chart.from_dict(doc, where=str(path))
+
+
+def _rows(layer: np.ndarray) -> list[str]:
+    if layer.size == 0:
+        return ["" for _ in range(layer.shape[0])]
+    joined = np.ascontiguousarray(layer, dtype="<U1").view(f"<U{layer.shape[1]}")
+    return joined[:, 0].tolist()
+
+
+def _grid(rows: Any, width: int, height: int, key: str, where: str) -> np.ndarray:
+    if not isinstance(rows, list) or len(rows) != height:
+        raise OrigaknitError(f"{key} must be a list of {height} rows", source=where)
+    for index, row in enumerate(rows):
+        if not isinstance(row, str) or len(row) != width:
+            raise OrigaknitError(f"{key}[{index}] must be a string of {width} codes", source=where)
+    if height == 0:
+        return np.zeros((0, width), dtype="<U1")
+    return np.array([list(r) for r in rows], dtype="<U1").reshape(height, width)

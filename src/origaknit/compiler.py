@@ -1,0 +1,114 @@
+"""The pipeline in one call: read -> size -> sheet -> grid -> rules -> chart."""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+from .chart import Chart, Join
+from .cleanup import merge_collinear
+from .errors import FitError, PatternError, UsageError
+from .gauge import Gauge
+from .grid import Grid
+from .machine import load_machine
+from .model import CreasePattern
+from .rules import Rules, load_rules
+from .sheet import Sheet, find_sheet
+from .stitching import stitch_layers
+
+
+def compile(  # noqa: A001 - the library's verb; shadowing the builtin is deliberate
+    source: str | os.PathLike[str] | CreasePattern,
+    gauge: str | Gauge,
+    *,
+    width_mm: float | None = None,
+    scale: float | None = None,
+    rules: str | os.PathLike[str] | Rules | None = None,
+    fusible: bool = True,
+    convention: str = "origaknit",
+    machine: str = "sk840",
+) -> Chart:
+    """Compile a crease pattern (a file path or a :class:`CreasePattern`) into a knit chart.
+
+    ``gauge`` is ``"3.2x4.1"`` (stitches x rows per cm), ``"32x41/10cm"`` or a :class:`Gauge`.
+    ``width_mm`` resizes the sheet to that width; ``scale`` multiplies every length (for a FOLD
+    file without physical units, one file unit is read as ``scale`` mm).
+    """
+    gauge = Gauge.parse(gauge)
+    table = rules if isinstance(rules, Rules) else load_rules(rules)
+    if isinstance(source, CreasePattern):
+        pattern, name = source, source.name
+    else:
+        from .io import read_pattern
+
+        pattern = read_pattern(source, convention=convention)
+        name = Path(source).name
+    pattern = merge_collinear(pattern)
+    try:
+        pattern, sheet = _sized(pattern, width_mm, scale)
+        grid = Grid.over(sheet, gauge)
+        _check_fit(grid, sheet, gauge, machine)
+        layers = stitch_layers(pattern, sheet, grid, table, fusible=fusible)
+    except PatternError as exc:
+        exc.source = exc.source or name
+        raise
+    except FitError as exc:
+        exc.source = exc.source or name
+        raise
+    joins = tuple(
+        Join(c.source,
+             ((c.x1 - sheet.xmin) / grid.cell_w, (c.y1 - sheet.ymin) / grid.cell_h),
+             ((c.x2 - sheet.xmin) / grid.cell_w, (c.y2 - sheet.ymin) / grid.cell_h))
+        for c in pattern.creases if c.assignment == "J"
+    )
+    return Chart(
+        source=name,
+        gauge=gauge,
+        stitches=layers.stitches,
+        yarns=layers.yarns,
+        units=layers.units,
+        joins=joins,
+        sheet_mm=(sheet.width_mm, sheet.height_mm),
+        warnings=tuple(pattern.warnings) + sheet.warnings + layers.warnings,
+        crease_index=layers.crease_index,
+        crease_sources=tuple(c.describe() for c in pattern.creases),
+    )
+
+
+def _sized(pattern: CreasePattern, width_mm: float | None,
+           scale: float | None) -> tuple[CreasePattern, Sheet]:
+    if width_mm is not None and scale is not None:
+        raise UsageError("give --width-mm or --scale, not both")
+    for label, value in (("--width-mm", width_mm), ("--scale", scale)):
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise UsageError(f"{label} must be a positive number, got {value}")
+    if not pattern.physical and width_mm is None and scale is None:
+        raise PatternError(
+            "the file has no physical units (frame_unit is 'unit' or missing); size it with "
+            "--width-mm W (sheet width in mm) or --scale MM (millimetres per file unit)"
+        )
+    if scale is not None:
+        pattern = pattern.scaled(scale)
+    sheet = find_sheet(pattern)
+    if width_mm is not None:
+        pattern = pattern.scaled(width_mm / sheet.width_mm)
+        sheet = find_sheet(pattern)
+    return pattern, sheet
+
+
+def _check_fit(grid: Grid, sheet: Sheet, gauge: Gauge, machine: str) -> None:
+    bed = load_machine(machine)
+    if grid.stitches <= bed.needles:
+        return
+    width_cm = sheet.width_mm / 10.0
+    max_gauge = math.floor((bed.needles - 0.5) / width_cm * 100) / 100
+    max_width = math.floor((bed.needles - 0.5) / gauge.stitches_per_cm * 10 * 10) / 10
+    raise FitError(
+        f"the chart is {grid.stitches} stitches wide, more than the {bed.needles} needles of the "
+        f"{bed.name}; knit at most {max_gauge:g} stitches per cm (a thicker yarn) or shrink the "
+        f"sheet with --width-mm {max_width:g} or less"
+    )
+
+
+__all__ = ["compile"]

@@ -1,0 +1,79 @@
+"""Emitters: a chart -> files. All outputs of one compile are written atomically together."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable, Iterable
+from pathlib import Path
+
+from ..chart import Chart
+from ..errors import OrigaknitError, UsageError
+
+
+def _json(chart: Chart) -> bytes:
+    return chart.to_json().encode("utf-8")
+
+
+def _txt(chart: Chart) -> bytes:
+    from .text import render_text
+
+    return render_text(chart).encode("utf-8")
+
+
+def _png(chart: Chart) -> bytes:
+    from .png import render_png
+
+    return render_png(chart)
+
+
+#: format name -> (file suffix, renderer)
+FORMATS: dict[str, tuple[str, Callable[[Chart], bytes]]] = {
+    "json": (".chart.json", _json),
+    "txt": (".chart.txt", _txt),
+    "png": (".chart.png", _png),
+}
+DEFAULT_FORMATS = ("json", "txt", "png")
+
+
+def parse_formats(text: str | Iterable[str]) -> tuple[str, ...]:
+    """``"json,png"`` -> ``("json", "png")``, refusing unknown names."""
+    items = text.split(",") if isinstance(text, str) else list(text)
+    names = [item.strip().lower() for item in items if item.strip()]
+    unknown = [n for n in names if n not in FORMATS]
+    if unknown or not names:
+        raise UsageError(
+            f"unknown format {', '.join(unknown) or '(none)'}; choose from {', '.join(FORMATS)}"
+        )
+    return tuple(dict.fromkeys(names))
+
+
+def output_paths(stem: str, out_dir: str | Path, formats: Iterable[str]) -> dict[str, Path]:
+    return {f: Path(out_dir) / f"{stem}{FORMATS[f][0]}" for f in formats}
+
+
+def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
+                  formats: Iterable[str] = DEFAULT_FORMATS) -> list[Path]:
+    """Render every format first, then move them into place; on any failure nothing is left."""
+    formats = parse_formats(list(formats))
+    out = Path(out_dir)
+    rendered = {f: FORMATS[f][1](chart) for f in formats}
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OrigaknitError(f"cannot create output folder: {exc.strerror}", source=str(out)) from None
+    temps: list[tuple[str, Path]] = []
+    try:
+        for fmt, data in rendered.items():
+            fd, name = tempfile.mkstemp(prefix=f".{stem}.", suffix=".tmp", dir=out)
+            temps.append((fmt, Path(name)))
+            with os.fdopen(fd, "wb") as handle:
+                handle.write(data)
+        targets = output_paths(stem, out, formats)
+        for fmt, temp in temps:
+            os.replace(temp, targets[fmt])
+        return [targets[f] for f in formats]
+    except OSError as exc:
+        for _, temp in temps:
+            temp.unlink(missing_ok=True)
+        raise OrigaknitError(f"cannot write outputs: {exc.strerror}", source=str(out)) from None

@@ -1,0 +1,75 @@
+"""The chart as plain text, for people and for diffs: top row first, numbers on both sides."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import chart as C
+from ..chart import Chart
+
+#: (glyph, meaning) in key order. Upper case marks the first cell of a 2-cell unit.
+GLYPHS = (
+    ("-", "knit, main + heat-fusible yarn (panel)"),
+    ("k", "knit, main yarn only (crease or next to one)"),
+    ("p", "purl"),
+    ("T", "tuck: the needle tucks in this row"),
+    ("t", "tuck: this row knits both loops off (upper cell of the unit)"),
+    ("Ll", "left twist pair: the two stitches cross, leaning left"),
+    ("Rr", "right twist pair: the two stitches cross, leaning right"),
+    (".", "no stitch (outside the sheet)"),
+)
+
+
+def glyph_layer(chart: Chart) -> np.ndarray:
+    """One character per cell, combining stitch, yarn and unit layers."""
+    out = chart.stitches.copy()
+    out[(chart.stitches == C.KNIT) & (chart.yarns == C.FUSIBLE)] = "-"
+    first = chart.units == C.UNIT_FIRST
+    out[first & (chart.stitches == C.TUCK)] = "T"
+    out[first & (chart.stitches == C.LEFT_TWIST)] = "L"
+    out[first & (chart.stitches == C.RIGHT_TWIST)] = "R"
+    return out
+
+
+def render_text(chart: Chart) -> str:
+    g = chart.gauge
+    w, h = chart.width, chart.height
+    lines = [
+        f"origaknit chart: {chart.source}",
+        f"gauge {g} per cm ({g.stitches_per_cm * 10:g} stitches x {g.rows_per_cm * 10:g} rows "
+        f"per 10 cm); {w} stitches x {h} rows; sheet {chart.sheet_mm[0]:.1f} x "
+        f"{chart.sheet_mm[1]:.1f} mm",
+        "seen from the front (knit side); row 1 (bottom) is knitted first; stitch 1 is at the left",
+        "",
+    ]
+    glyphs = glyph_layer(chart)
+    digits = len(str(h))
+    rows = np.ascontiguousarray(glyphs, dtype="<U1").view(f"<U{w}")[:, 0].tolist() if w else [""] * h
+    for index in range(h - 1, -1, -1):
+        number = str(index + 1).rjust(digits)
+        lines.append(f"{number} {rows[index]} {number}")
+    pad = " " * (digits + 1)
+    ticks = "".join("|" if s == 1 or s % 10 == 0 else "." for s in range(1, w + 1))
+    labels = [" "] * (w + 4)
+    for s in [1, *range(10, w + 1, 10)]:
+        text = str(s)
+        if all(c == " " for c in labels[s - 1 : s - 1 + len(text) + 1]):
+            labels[s - 1 : s - 1 + len(text)] = list(text)
+    lines.append(pad + ticks)
+    lines.append((pad + "".join(labels)).rstrip())
+    lines.append("")
+    lines.append("key:")
+    for glyph, meaning in GLYPHS:
+        lines.append(f"  {glyph:<3} {meaning}")
+    if chart.joins:
+        lines.append("")
+        lines.append("joins (seam these edges; stitch and row positions from the lower-left corner):")
+        for join in chart.joins:
+            (s1, r1), (s2, r2) = join.start, join.end
+            lines.append(f"  {join.source}: stitch {s1:.1f}, row {r1:.1f} -> stitch {s2:.1f}, "
+                         f"row {r2:.1f}")
+    if chart.warnings:
+        lines.append("")
+        lines.append("warnings:")
+        lines.extend(f"  {warning}" for warning in chart.warnings)
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,80 @@
+"""Gauge: stitches and rows per centimetre, parsed from what knitters write."""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+
+from .errors import UsageError
+
+_NUMBER = r"(\d+(?:\.\d+)?)"
+_GAUGE = re.compile(
+    rf"^\s*{_NUMBER}\s*[x×X]\s*{_NUMBER}\s*(?:/\s*{_NUMBER}?\s*(cm|in|mm)\s*)?$"
+)
+_PER_CM = {"cm": 1.0, "mm": 0.1, "in": 2.54}
+
+#: Above this many stitches per cm a bare number is almost surely "per 10 cm".
+MAX_BARE_PER_CM = 10.0
+
+
+@dataclass(frozen=True)
+class Gauge:
+    """Relaxed stitch size, measured on a plain jersey swatch of the real yarn."""
+
+    stitches_per_cm: float
+    rows_per_cm: float
+
+    def __post_init__(self) -> None:
+        for name in ("stitches_per_cm", "rows_per_cm"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise UsageError(f"gauge {name.replace('_', ' ')} must be positive, got {value}")
+
+    @property
+    def stitch_mm(self) -> float:
+        """Width of one stitch (one wale) in mm."""
+        return 10.0 / self.stitches_per_cm
+
+    @property
+    def row_mm(self) -> float:
+        """Height of one row (one course) in mm."""
+        return 10.0 / self.rows_per_cm
+
+    def __str__(self) -> str:
+        return f"{_fmt(self.stitches_per_cm)}x{_fmt(self.rows_per_cm)}"
+
+    @classmethod
+    def parse(cls, text: str | Gauge) -> Gauge:
+        """Read ``3.2x4.1`` (per cm) or ``32x41/10cm`` (per 10 cm; also ``/4in``)."""
+        if isinstance(text, Gauge):
+            return text
+        match = _GAUGE.match(str(text))
+        if not match:
+            raise UsageError(
+                f"gauge {text!r} is not STITCHESxROWS per cm (e.g. 3.2x4.1) "
+                "or per 10 cm (e.g. 32x41/10cm)"
+            )
+        stitches, rows, length, unit = match.groups()
+        s, r = float(stitches), float(rows)
+        if unit is None:
+            if s > MAX_BARE_PER_CM or r > MAX_BARE_PER_CM:
+                raise UsageError(
+                    f"gauge {text!r} is more than {MAX_BARE_PER_CM:g} per cm; if you counted "
+                    f"over 10 cm, write {stitches}x{rows}/10cm"
+                )
+        else:
+            span_cm = (float(length) if length else 1.0) * _PER_CM[unit]
+            s, r = s / span_cm, r / span_cm
+        if s <= 0 or r <= 0:
+            raise UsageError(f"gauge {text!r}: stitches and rows must both be above zero")
+        return cls(round(s, 6), round(r, 6))
+
+
+def _fmt(value: float) -> str:
+    return f"{value:.4f}".rstrip("0").rstrip(".")
+
+
+def round_half_up(value: float) -> int:
+    """Counts of stitches and rows round half up, so 12.5 stitches is 13 on every platform."""
+    return int(math.floor(value + 0.5 + 1e-9))

@@ -1,0 +1,111 @@
+"""The crease-pattern model every reader produces and every later stage consumes.
+
+Coordinates are millimetres with y measured up from the bottom edge, as a knitter sees the
+finished fabric from the front (knit side) with row 1 at the bottom.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: FOLD edge assignments: border, mountain, valley, flat, unassigned, cut, join.
+ASSIGNMENTS = ("B", "M", "V", "F", "U", "C", "J")
+ASSIGNMENT_NAMES = {
+    "B": "border",
+    "M": "mountain",
+    "V": "valley",
+    "F": "flat",
+    "U": "unassigned",
+    "C": "cut",
+    "J": "join",
+}
+
+
+@dataclass(frozen=True)
+class Crease:
+    """One straight crease (or outline edge) of the pattern.
+
+    ``source`` names where it came from (``line#m1``, ``path#p3 segment 2``, ``edge 17``) so
+    that warnings and errors can point back into the user's file.
+    """
+
+    x1: float
+    y1: float
+    x2: float
+    y2: float
+    assignment: str
+    source: str
+    fold_angle: float | None = None
+
+    @property
+    def length(self) -> float:
+        return float(np.hypot(self.x2 - self.x1, self.y2 - self.y1))
+
+    def describe(self) -> str:
+        name = ASSIGNMENT_NAMES.get(self.assignment, self.assignment)
+        return f"{self.source} ({name})"
+
+
+@dataclass(frozen=True)
+class CreasePattern:
+    """All creases of one file, in mm, y up.
+
+    ``physical`` is False when the file gave no physical unit (a FOLD file in ``unit``): its
+    coordinates are then in file units and the pattern must be sized before compiling.
+    """
+
+    creases: tuple[Crease, ...]
+    name: str = "pattern"
+    physical: bool = True
+    warnings: tuple[str, ...] = field(default=())
+
+    @classmethod
+    def from_segments(
+        cls,
+        segments: Iterable[Sequence[float]],
+        assignments: Iterable[str],
+        *,
+        name: str = "pattern",
+        sources: Iterable[str] | None = None,
+    ) -> CreasePattern:
+        """Build a pattern from ``(x1, y1, x2, y2)`` tuples in mm, y up: handy for scripts."""
+        segs = [tuple(float(v) for v in s) for s in segments]
+        assigns = list(assignments)
+        srcs = list(sources) if sources is not None else [f"crease {i + 1}" for i in range(len(segs))]
+        if not (len(segs) == len(assigns) == len(srcs)):
+            raise ValueError("segments, assignments and sources must have the same length")
+        creases = tuple(
+            Crease(s[0], s[1], s[2], s[3], a, src) for s, a, src in zip(segs, assigns, srcs)
+        )
+        return cls(creases=creases, name=name)
+
+    def coords(self) -> np.ndarray:
+        """An (n, 4) float array of x1, y1, x2, y2."""
+        if not self.creases:
+            return np.zeros((0, 4))
+        return np.array([(c.x1, c.y1, c.x2, c.y2) for c in self.creases], dtype=float)
+
+    def assignments(self) -> np.ndarray:
+        return np.array([c.assignment for c in self.creases], dtype="<U1")
+
+    def scaled(self, factor: float) -> CreasePattern:
+        """The same pattern, every length multiplied by ``factor`` (now in mm)."""
+        creases = tuple(
+            Crease(
+                c.x1 * factor, c.y1 * factor, c.x2 * factor, c.y2 * factor,
+                c.assignment, c.source, c.fold_angle,
+            )
+            for c in self.creases
+        )
+        return CreasePattern(creases, self.name, True, self.warnings)
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        xy = self.coords()
+        if len(xy) == 0:
+            return (0.0, 0.0, 0.0, 0.0)
+        xs = xy[:, [0, 2]]
+        ys = xy[:, [1, 3]]
+        return (float(xs.min()), float(ys.min()), float(xs.max()), float(ys.max()))

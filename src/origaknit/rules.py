@@ -1,0 +1,124 @@
+"""The stitch-rule table: how each crease class becomes stitches (YAML data, not code)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .errors import RulesError
+
+ORIENTATIONS = ("horizontal", "vertical", "slash", "backslash")
+STRAIGHT_STITCHES = ("purl", "tuck", "none")
+DIAGONAL_STITCHES = ("left_twist", "right_twist", "none")
+FOLDS = ("M", "V")
+
+_SCHEMA: dict[str, Any] = {
+    "orientation": {"straight_tolerance_deg": None},
+    "stitches": {o: {"M": None, "V": None} for o in ORIENTATIONS},
+    "tuck": {"needles": None},
+    "twist": {"row_step": None},
+    "intersections": {"diagonal_x_straight": None},
+    "fusible": {"wale_clearance": None},
+}
+
+
+@dataclass(frozen=True)
+class Rules:
+    """A validated rule table; ``stitch_for(orientation, fold)`` answers the paper's table."""
+
+    straight_tolerance_deg: float
+    stitches: dict[str, dict[str, str]]
+    tuck_needles: str
+    twist_row_step: str | int
+    wale_clearance: int
+    name: str = "default"
+
+    def stitch_for(self, orientation: str, fold: str) -> str:
+        return self.stitches[orientation][fold]
+
+
+def _default_table() -> dict[str, Any]:
+    text = resources.files("origaknit").joinpath("data/rules.yaml").read_text("utf-8")
+    return yaml.safe_load(text)
+
+
+def _merge(base: dict[str, Any], override: dict[str, Any], schema: dict[str, Any],
+           path: str, where: str) -> dict[str, Any]:
+    merged = dict(base)
+    for key, value in override.items():
+        if key not in schema:
+            raise RulesError(f"{where}: unknown key {path}{key!r}; known: {', '.join(schema)}")
+        sub = schema[key]
+        if isinstance(sub, dict):
+            if not isinstance(value, dict):
+                raise RulesError(f"{where}: {path}{key} must be a mapping")
+            merged[key] = _merge(base.get(key, {}), value, sub, f"{path}{key}.", where)
+        else:
+            merged[key] = value
+    return merged
+
+
+def load_rules(path: str | Path | None = None) -> Rules:
+    """The shipped table, with the user's file (if any) laid over it key by key."""
+    table = _default_table()
+    where = "built-in rules"
+    name = "default"
+    if path is not None:
+        where = str(path)
+        try:
+            user = yaml.safe_load(Path(path).read_text("utf-8"))
+        except FileNotFoundError:
+            raise RulesError("rules file not found", source=where) from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise RulesError(f"cannot read rules file: {exc}", source=where) from None
+        except yaml.YAMLError as exc:
+            mark = getattr(exc, "problem_mark", None)
+            at = f" at line {mark.line + 1}" if mark else ""
+            raise RulesError(f"malformed YAML{at}", source=where) from None
+        if user is None:
+            user = {}
+        if not isinstance(user, dict):
+            raise RulesError("a rules file must be a YAML mapping", source=where)
+        table = _merge(table, user, _SCHEMA, "", where)
+        name = Path(path).name
+    return _validate(table, where, name)
+
+
+def _validate(table: dict[str, Any], where: str, name: str) -> Rules:
+    def fail(msg: str) -> RulesError:
+        return RulesError(msg, source=where)
+
+    try:
+        tolerance = float(table["orientation"]["straight_tolerance_deg"])
+    except (TypeError, ValueError):
+        raise fail("orientation.straight_tolerance_deg must be a number") from None
+    if not 0 < tolerance < 45:
+        raise fail("orientation.straight_tolerance_deg must be between 0 and 45")
+    stitches: dict[str, dict[str, str]] = {}
+    for orientation in ORIENTATIONS:
+        allowed = STRAIGHT_STITCHES if orientation in ("horizontal", "vertical") else DIAGONAL_STITCHES
+        entry = table["stitches"].get(orientation) or {}
+        stitches[orientation] = {}
+        for fold in FOLDS:
+            value = entry.get(fold)
+            if value not in allowed:
+                raise fail(
+                    f"stitches.{orientation}.{fold} is {value!r}; choose one of {', '.join(allowed)}"
+                )
+            stitches[orientation][fold] = value
+    needles = table["tuck"]["needles"]
+    if needles not in ("all", "alternate"):
+        raise fail(f"tuck.needles is {needles!r}; choose all or alternate")
+    step = table["twist"]["row_step"]
+    if step != "auto" and not (isinstance(step, int) and not isinstance(step, bool) and step >= 1):
+        raise fail(f"twist.row_step is {step!r}; choose auto or a whole number of rows >= 1")
+    if table["intersections"]["diagonal_x_straight"] != "straight":
+        raise fail("intersections.diagonal_x_straight supports only 'straight'")
+    clearance = table["fusible"]["wale_clearance"]
+    if not (isinstance(clearance, int) and not isinstance(clearance, bool) and clearance >= 0):
+        raise fail(f"fusible.wale_clearance is {clearance!r}; choose a whole number >= 0")
+    return Rules(tolerance, stitches, needles, step, clearance, name)

@@ -1,0 +1,290 @@
+"""Apply the rule table to the grid: creases -> stitch, yarn and unit layers (numpy, no per-cell
+Python loops).
+
+Each crease first *claims* cells by its own rule (purl cells, tuck units, twist pairs, and
+plain crease cells that stay knit); the claims are then resolved over the whole grid with the
+paper's intersection rules, and the fusible yarn fills the panels around them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import chart as C
+from .grid import Grid
+from .model import CreasePattern
+from .rules import Rules
+from .sheet import Sheet, cell_mask
+
+_EPS = 1e-7
+_TWIST_CODE = {"left_twist": C.LEFT_TWIST, "right_twist": C.RIGHT_TWIST}
+
+
+@dataclass(frozen=True)
+class Layers:
+    stitches: np.ndarray
+    yarns: np.ndarray
+    units: np.ndarray
+    crease_index: np.ndarray
+    warnings: tuple[str, ...]
+
+
+def classify(xy: np.ndarray, tolerance_deg: float) -> np.ndarray:
+    """Orientation class per crease: 'horizontal', 'vertical', 'slash' (/) or 'backslash' (\\).
+
+    Angles are taken in mm with y up, before any gauge distortion, as the paper does.
+    """
+    angle = np.degrees(np.arctan2(xy[:, 3] - xy[:, 1], xy[:, 2] - xy[:, 0])) % 180.0
+    out = np.full(len(xy), "slash", dtype="<U10")
+    out[angle > 90.0] = "backslash"
+    out[np.abs(angle - 90.0) <= tolerance_deg] = "vertical"
+    out[(angle <= tolerance_deg) | (angle >= 180.0 - tolerance_deg)] = "horizontal"
+    return out
+
+
+def _expand(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For ranges lo..hi (inclusive) per owner: flat (owner position, offset from lo)."""
+    counts = np.maximum(hi - lo + 1, 0)
+    owner = np.repeat(np.arange(len(lo)), counts)
+    starts = np.cumsum(counts) - counts
+    offset = np.arange(int(counts.sum())) - np.repeat(starts, counts)
+    return owner, offset
+
+
+class _Claims:
+    """Flat arrays of claimed cells, grouped by what the crease wants there."""
+
+    def __init__(self) -> None:
+        self.parts: dict[str, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
+
+    def add(self, kind: str, rows: np.ndarray, cols: np.ndarray, ids: np.ndarray) -> None:
+        self.parts.setdefault(kind, []).append(
+            (rows.astype(np.int64), cols.astype(np.int64), ids.astype(np.int64)))
+
+    def get(self, kind: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        parts = self.parts.get(kind) or [(np.zeros(0, np.int64),) * 3]
+        return tuple(np.concatenate([p[i] for p in parts]) for i in range(3))  # type: ignore[return-value]
+
+
+def stitch_layers(pattern: CreasePattern, sheet: Sheet, grid: Grid, rules: Rules,
+                  *, fusible: bool = True) -> Layers:
+    """The chart layers for ``pattern`` laid on ``grid`` under ``rules``."""
+    H, W = grid.rows, grid.stitches
+    cw, ch = grid.cell_w, grid.cell_h
+    xy = pattern.coords() - np.array([sheet.xmin, sheet.ymin, sheet.xmin, sheet.ymin])
+    letters = pattern.assignments() if pattern.creases else np.zeros(0, "<U1")
+    warnings: list[str] = []
+
+    unassigned = [pattern.creases[i].source for i in np.flatnonzero(letters == "U")]
+    if unassigned:
+        names = ", ".join(unassigned[:5]) + (" ..." if len(unassigned) > 5 else "")
+        warnings.append(f"{len(unassigned)} unassigned (U) crease(s) make no stitch: {names}")
+
+    fold_ids = np.flatnonzero((letters == "M") | (letters == "V"))
+    orientation = classify(xy[fold_ids], rules.straight_tolerance_deg) if len(fold_ids) else \
+        np.zeros(0, "<U10")
+    wanted = np.array([rules.stitch_for(o, letters[i]) for o, i in zip(orientation, fold_ids)],
+                      dtype="<U12")
+    claims = _Claims()
+
+    def select(orient: tuple[str, ...], stitch: str) -> np.ndarray:
+        return fold_ids[np.isin(orientation, orient) & (wanted == stitch)]
+
+    # Horizontal creases: one cell per stitch column the crease crosses.
+    for stitch in ("purl", "tuck"):
+        ids = select(("horizontal",), stitch)
+        seg = xy[ids]
+        x1, y1, x2, y2 = seg.T
+        lo = np.ceil(np.minimum(x1, x2) / cw - 0.5 - _EPS).astype(np.int64).clip(0, W)
+        hi = np.floor(np.maximum(x1, x2) / cw - 0.5 + _EPS).astype(np.int64).clip(-1, W - 1)
+        owner, offset = _expand(lo, hi)
+        cols = lo[owner] + offset
+        xc = (cols + 0.5) * cw
+        t = (xc - x1[owner]) / (x2 - x1)[owner]
+        y = y1[owner] + t * (y2 - y1)[owner]
+        cid = ids[owner]
+        if stitch == "purl":
+            claims.add("purl", np.floor(y / ch).astype(np.int64).clip(0, H - 1), cols, cid)
+        elif H >= 2:
+            lower = (np.floor(y / ch + 0.5).astype(np.int64) - 1).clip(0, H - 2)
+            if rules.tuck_needles == "alternate":
+                keep = cols % 2 == 0
+                claims.add("plain", np.concatenate([lower[~keep], lower[~keep] + 1]),
+                           np.tile(cols[~keep], 2), np.tile(cid[~keep], 2))
+                lower, cols, cid = lower[keep], cols[keep], cid[keep]
+            claims.add("tuck", lower, cols, cid)
+        elif len(ids):
+            warnings.append("the chart is 1 row tall: horizontal tucks (2 rows) left out")
+
+    # Vertical and diagonal creases: sampled once per row the crease crosses.
+    row_ids = np.concatenate([select(("vertical",), "purl"), select(("vertical",), "tuck"),
+                              fold_ids[np.isin(orientation, ("slash", "backslash"))
+                                       & (wanted != "none")]])
+    seg = xy[row_ids]
+    x1, y1, x2, y2 = seg.T
+    lo = np.ceil(np.minimum(y1, y2) / ch - 0.5 - _EPS).astype(np.int64).clip(0, H)
+    hi = np.floor(np.maximum(y1, y2) / ch - 0.5 + _EPS).astype(np.int64).clip(-1, H - 1)
+    owner, offset = _expand(lo, hi)
+    rows = lo[owner] + offset
+    dy = (y2 - y1)[owner]
+    slope = (x2 - x1)[owner] / dy
+
+    start_x, start_y = x1[owner], y1[owner]
+
+    def x_at(mask: np.ndarray, y: np.ndarray) -> np.ndarray:
+        return start_x[mask] + (y - start_y[mask]) * slope[mask]
+
+    cid = row_ids[owner]
+    kind = wanted[np.searchsorted(fold_ids, cid)]
+    orient = orientation[np.searchsorted(fold_ids, cid)]
+
+    m = (orient == "vertical") & (kind == "purl")
+    xc = x_at(m, (rows[m] + 0.5) * ch)
+    claims.add("purl", rows[m], np.floor(xc / cw).astype(np.int64).clip(0, W - 1), cid[m])
+
+    # Vertical tucks: units on a global phase (lower cells on rows 1, 3, 5 ...), so a crease
+    # split into pieces makes the same units; a unit is claimed if the crease crosses either cell.
+    m = (orient == "vertical") & (kind == "tuck")
+    low = np.where(rows % 2 == 0, rows, rows - 1)
+    unit = m & ((rows % 2 == 0) | (offset == 0)) & (low + 1 < H)
+    xc = x_at(unit, (low[unit] + 1.0) * ch)
+    claims.add("tuck", low[unit], np.floor(xc / cw).astype(np.int64).clip(0, W - 1), cid[unit])
+    rest = m & (rows % 2 == 0) & (rows + 1 >= H)
+    xc = x_at(rest, (rows[rest] + 0.5) * ch)
+    claims.add("plain", rows[rest], np.floor(xc / cw).astype(np.int64).clip(0, W - 1), cid[rest])
+
+    m = np.isin(orient, ("slash", "backslash"))
+    if W >= 2 and m.any():
+        xc = x_at(m, (rows[m] + 0.5) * ch)
+        left = (np.floor(xc / cw + 0.5).astype(np.int64) - 1).clip(0, W - 2)
+        if rules.twist_row_step == "auto":
+            shift = np.abs(slope[m]) * ch / cw
+            step = np.where(shift >= 2.0 - _EPS, 1, 2)
+        else:
+            step = np.full(int(m.sum()), int(rules.twist_row_step))
+        placed = rows[m] % step == 0  # a global phase: split creases twist in step
+        for code_name, code in _TWIST_CODE.items():
+            sel = placed & (kind[m] == code_name)
+            claims.add(code, rows[m][sel], left[sel], cid[m][sel])
+        skip = ~placed
+        claims.add("plain", np.tile(rows[m][skip], 2),
+                   np.concatenate([left[skip], left[skip] + 1]), np.tile(cid[m][skip], 2))
+    elif m.any():
+        warnings.append("the chart is 1 stitch wide: twists (2 stitches) left out")
+
+    layers = _resolve(claims, grid, sheet, fusible, rules.wale_clearance)
+    claimed = set(np.unique(np.concatenate(
+        [claims.get(k)[2] for k in ("purl", "tuck", "plain", C.LEFT_TWIST, C.RIGHT_TWIST)])).tolist())
+    silent = [pattern.creases[i].describe() for i in fold_ids.tolist()
+              if i not in claimed and wanted[np.searchsorted(fold_ids, i)] != "none"]
+    if silent:
+        names = ", ".join(silent[:5]) + (" ..." if len(silent) > 5 else "")
+        warnings.append(
+            f"{len(silent)} crease(s) cross no cell centre and make no stitch (shorter than a "
+            f"stitch, or outside the sheet): {names}")
+    return Layers(layers[0], layers[1], layers[2], layers[3], tuple(warnings))
+
+
+def _up(mask: np.ndarray) -> np.ndarray:
+    """Shift one row up: out[i] = mask[i-1] (the cell above a lower cell)."""
+    out = np.zeros_like(mask)
+    out[1:] = mask[:-1]
+    return out
+
+
+def _down(mask: np.ndarray) -> np.ndarray:
+    """Shift one row down: out[i] = mask[i+1]."""
+    out = np.zeros_like(mask)
+    out[:-1] = mask[1:]
+    return out
+
+
+def _resolve(claims: _Claims, grid: Grid, sheet: Sheet, fusible: bool,
+             clearance: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    H, W = grid.rows, grid.stitches
+    xc, yc = grid.centres()
+    inside = cell_mask(sheet, xc[None, :] + sheet.xmin, yc[:, None] + sheet.ymin)
+    inside = np.asarray(inside, dtype=bool).reshape(H, W)
+    big = np.iinfo(np.int64).max
+    owner = np.full((H, W), big, dtype=np.int64)
+    plain = np.zeros((H, W), bool)
+
+    def own(rows: np.ndarray, cols: np.ndarray, ids: np.ndarray) -> None:
+        if len(rows):
+            np.minimum.at(owner, (rows, cols), ids)
+
+    # Purl cells.
+    purl = np.zeros((H, W), bool)
+    r, c, i = claims.get("purl")
+    purl[r, c] = True
+    own(r, c, i)
+    # Tuck units: lower cell claims. A unit touched by purl becomes purl in both cells
+    # (horizontal x vertical differing -> purl); a unit leaving the sheet is dropped.
+    lower = np.zeros((H, W), bool)
+    r, c, i = claims.get("tuck")
+    lower[r, c] = True
+    own(r, c, i)
+    own(r + 1, c, i)
+    hit = lower & (purl | _down(purl))
+    purl |= hit | _up(hit)
+    lower &= ~hit
+    outside = lower & ~(inside & _down(inside))
+    plain |= outside | _up(outside)
+    lower &= ~outside
+    purl &= inside
+    # Re-partition tuck runs per wale from the bottom, so crossing or touching tuck creases
+    # share units instead of overlapping; an odd cell left over stays knit.
+    tuck = (lower | _up(lower)) & ~purl
+    start = tuck & ~_up(tuck)
+    index = np.arange(H)[:, None]
+    run_start = np.maximum.accumulate(np.where(start, index, 0), axis=0)
+    position = index - run_start
+    first = tuck & (position % 2 == 0) & _down(tuck)
+    second = _up(first)
+    plain |= tuck & ~first & ~second
+    r, c, i = claims.get("plain")
+    plain[r, c] = True
+    own(r, c, i)
+    straight = purl | first | second
+    # Twist pairs: dropped where two pairs overlap (diagonal x diagonal -> knit), where they
+    # touch a straight crease's stitch (diagonal x straight -> straight), or leave the sheet.
+    pairs = []
+    counts = np.zeros((H, W), np.int64)
+    for code in (C.LEFT_TWIST, C.RIGHT_TWIST):
+        r, c, i = claims.get(code)
+        pairs.append((code, r, c))
+        np.add.at(counts, (r, c), 1)
+        np.add.at(counts, (r, c + 1), 1)
+        own(r, c, i)
+        own(r, c + 1, i)
+    stitches = np.where(inside, C.KNIT, C.NO_STITCH).astype("<U1")
+    units = np.full((H, W), C.NO_UNIT, dtype="<U1")
+    twisted = np.zeros((H, W), bool)
+    for code, r, c in pairs:
+        ok = ((counts[r, c] == 1) & (counts[r, c + 1] == 1) & ~straight[r, c] & ~straight[r, c + 1]
+              & inside[r, c] & inside[r, c + 1])
+        stitches[r[ok], c[ok]] = code
+        stitches[r[ok], c[ok] + 1] = code
+        units[r[ok], c[ok]] = C.UNIT_FIRST
+        units[r[ok], c[ok] + 1] = C.UNIT_SECOND
+        twisted[r[ok], c[ok]] = twisted[r[ok], c[ok] + 1] = True
+        plain[r[~ok], c[~ok]] = True
+        plain[r[~ok], c[~ok] + 1] = True
+    stitches[purl] = C.PURL
+    stitches[first | second] = C.TUCK
+    units[first] = C.UNIT_FIRST
+    units[second] = C.UNIT_SECOND
+    crease = (straight | twisted | plain) & inside
+    stitches[plain & inside & ~straight & ~twisted] = C.KNIT
+    # Fusible yarn: panel knit stitches with no crease cell within `clearance` rows in the wale.
+    near = crease.copy()
+    for k in range(1, clearance + 1):
+        near[k:] |= crease[:-k]
+        near[:-k] |= crease[k:]
+    yarns = np.where(inside, C.MAIN, C.NO_YARN).astype("<U1")
+    if fusible:
+        yarns[inside & ~near & (stitches == C.KNIT)] = C.FUSIBLE
+    crease_index = np.where((owner == big) | ~crease, -1, owner).astype(np.int32)
+    return stitches, yarns, units, crease_index

@@ -18,9 +18,12 @@ __version__ = "0.1.0"
 if TYPE_CHECKING:
     from .chart import Chart, read_chart
     from .compiler import compile
+    from .emit import write_outputs
     from .errors import OrigaknitError
     from .gauge import Gauge
+    from .io import read_pattern
     from .model import Crease, CreasePattern
+    from .rules import load_rules
 
 _LAZY = {
     "compile": "compiler",
@@ -35,7 +38,10 @@ _LAZY = {
     "write_outputs": "emit",
 }
 
-__all__ = ["__version__", *_LAZY]
+__all__ = [
+    "__version__", "compile", "Chart", "read_chart", "Gauge", "Crease", "CreasePattern",
+    "OrigaknitError", "read_pattern", "load_rules", "write_outputs",
+]
 
 
 def __getattr__(name: str) -> Any:

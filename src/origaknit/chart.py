@@ -54,9 +54,13 @@ class Join:
     end: tuple[float, float]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Chart:
-    """What the compiler produces and every emitter consumes."""
+    """What the compiler produces and every emitter consumes.
+
+    Two charts are equal when their content is: layers, size, gauge and joins (not the source
+    name, warnings or provenance), so a renamed pattern or a new optional field changes nothing.
+    """
 
     source: str
     gauge: Gauge
@@ -69,6 +73,15 @@ class Chart:
     #: (rows, stitches) int32: index into ``crease_sources`` of the crease behind each cell, -1
     crease_index: np.ndarray | None = field(default=None, compare=False, repr=False)
     crease_sources: tuple[str, ...] = field(default=(), compare=False, repr=False)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Chart):
+            return NotImplemented
+        return (self.gauge == other.gauge and self.joins == other.joins
+                and all(np.array_equal(getattr(self, k), getattr(other, k))
+                        for k in ("stitches", "yarns", "units")))
+
+    __hash__ = None  # type: ignore[assignment]
 
     @property
     def width(self) -> int:
@@ -146,7 +159,8 @@ class Chart:
                 for j in doc.get("joins", [])
             )
             sheet = doc.get("sheet_mm") or {}
-            gauge = Gauge(float(doc["gauge"]["stitches_per_cm"]), float(doc["gauge"]["rows_per_cm"]))
+            spec = doc["gauge"]
+            gauge = Gauge(float(spec["stitches_per_cm"]), float(spec["rows_per_cm"]))
             return cls(str(doc.get("source", "")), gauge, *layers, joins=joins,
                        sheet_mm=(float(sheet.get("width", 0)), float(sheet.get("height", 0))),
                        warnings=tuple(doc.get("warnings", ())))

@@ -39,22 +39,21 @@ def compile(  # noqa: A001 - the library's verb; shadowing the builtin is delibe
     table = rules if isinstance(rules, Rules) else load_rules(rules)
     if isinstance(source, CreasePattern):
         pattern, name = source, source.name
+        label = name
     else:
         from .io import read_pattern
 
         pattern = read_pattern(source, convention=convention)
         name = Path(source).name
+        label = str(source)
     pattern = merge_collinear(pattern)
     try:
         pattern, sheet = _sized(pattern, width_mm, scale)
         grid = Grid.over(sheet, gauge)
         _check_fit(grid, sheet, gauge, machine)
         layers = stitch_layers(pattern, sheet, grid, table, fusible=fusible)
-    except PatternError as exc:
-        exc.source = exc.source or name
-        raise
-    except FitError as exc:
-        exc.source = exc.source or name
+    except (PatternError, FitError) as exc:
+        exc.source = exc.source or label
         raise
     joins = tuple(
         Join(c.source,
@@ -102,8 +101,10 @@ def _check_fit(grid: Grid, sheet: Sheet, gauge: Gauge, machine: str) -> None:
     if grid.stitches <= bed.needles:
         return
     width_cm = sheet.width_mm / 10.0
-    max_gauge = math.floor((bed.needles - 0.5) / width_cm * 100) / 100
-    max_width = math.floor((bed.needles - 0.5) / gauge.stitches_per_cm * 10 * 10) / 10
+    # the largest values that still round (half up) to the bed's needle count
+    limit = bed.needles + 0.499
+    max_gauge = math.floor(limit / width_cm * 100) / 100
+    max_width = math.floor(limit / gauge.stitches_per_cm * 100) / 10
     raise FitError(
         f"the chart is {grid.stitches} stitches wide, more than the {bed.needles} needles of the "
         f"{bed.name}; knit at most {max_gauge:g} stitches per cm (a thicker yarn) or shrink the "

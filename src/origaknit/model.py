@@ -74,11 +74,13 @@ class CreasePattern:
         """Build a pattern from ``(x1, y1, x2, y2)`` tuples in mm, y up: handy for scripts."""
         segs = [tuple(float(v) for v in s) for s in segments]
         assigns = list(assignments)
-        srcs = list(sources) if sources is not None else [f"crease {i + 1}" for i in range(len(segs))]
+        srcs = (list(sources) if sources is not None
+                else [f"crease {i + 1}" for i in range(len(segs))])
         if not (len(segs) == len(assigns) == len(srcs)):
             raise ValueError("segments, assignments and sources must have the same length")
         creases = tuple(
-            Crease(s[0], s[1], s[2], s[3], a, src) for s, a, src in zip(segs, assigns, srcs)
+            Crease(s[0], s[1], s[2], s[3], a, src)
+            for s, a, src in zip(segs, assigns, srcs, strict=True)
         )
         return cls(creases=creases, name=name)
 

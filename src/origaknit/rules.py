@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -41,6 +42,11 @@ class Rules:
         return self.stitches[orientation][fold]
 
 
+@cache
+def _default_rules() -> Rules:
+    return _validate(_default_table(), "built-in rules", "default")
+
+
 def _default_table() -> dict[str, Any]:
     text = resources.files("origaknit").joinpath("data/rules.yaml").read_text("utf-8")
     return yaml.safe_load(text)
@@ -64,6 +70,8 @@ def _merge(base: dict[str, Any], override: dict[str, Any], schema: dict[str, Any
 
 def load_rules(path: str | Path | None = None) -> Rules:
     """The shipped table, with the user's file (if any) laid over it key by key."""
+    if path is None:
+        return _default_rules()
     table = _default_table()
     where = "built-in rules"
     name = "default"
@@ -100,14 +108,16 @@ def _validate(table: dict[str, Any], where: str, name: str) -> Rules:
         raise fail("orientation.straight_tolerance_deg must be between 0 and 45")
     stitches: dict[str, dict[str, str]] = {}
     for orientation in ORIENTATIONS:
-        allowed = STRAIGHT_STITCHES if orientation in ("horizontal", "vertical") else DIAGONAL_STITCHES
+        straight = orientation in ("horizontal", "vertical")
+        allowed = STRAIGHT_STITCHES if straight else DIAGONAL_STITCHES
         entry = table["stitches"].get(orientation) or {}
         stitches[orientation] = {}
         for fold in FOLDS:
             value = entry.get(fold)
             if value not in allowed:
                 raise fail(
-                    f"stitches.{orientation}.{fold} is {value!r}; choose one of {', '.join(allowed)}"
+                    f"stitches.{orientation}.{fold} is {value!r}; choose one of "
+                    f"{', '.join(allowed)}"
                 )
             stitches[orientation][fold] = value
     needles = table["tuck"]["needles"]

@@ -85,8 +85,9 @@ def stitch_layers(pattern: CreasePattern, sheet: Sheet, grid: Grid, rules: Rules
     fold_ids = np.flatnonzero((letters == "M") | (letters == "V"))
     orientation = classify(xy[fold_ids], rules.straight_tolerance_deg) if len(fold_ids) else \
         np.zeros(0, "<U10")
-    wanted = np.array([rules.stitch_for(o, letters[i]) for o, i in zip(orientation, fold_ids)],
-                      dtype="<U12")
+    wanted = np.array(
+        [rules.stitch_for(o, letters[i]) for o, i in zip(orientation, fold_ids, strict=True)],
+        dtype="<U12")
     claims = _Claims()
 
     def select(orient: tuple[str, ...], stitch: str) -> np.ndarray:
@@ -175,8 +176,8 @@ def stitch_layers(pattern: CreasePattern, sheet: Sheet, grid: Grid, rules: Rules
         warnings.append("the chart is 1 stitch wide: twists (2 stitches) left out")
 
     layers = _resolve(claims, grid, sheet, fusible, rules.wale_clearance)
-    claimed = set(np.unique(np.concatenate(
-        [claims.get(k)[2] for k in ("purl", "tuck", "plain", C.LEFT_TWIST, C.RIGHT_TWIST)])).tolist())
+    kinds = ("purl", "tuck", "plain", C.LEFT_TWIST, C.RIGHT_TWIST)
+    claimed = set(np.unique(np.concatenate([claims.get(k)[2] for k in kinds])).tolist())
     silent = [pattern.creases[i].describe() for i in fold_ids.tolist()
               if i not in claimed and wanted[np.searchsorted(fold_ids, i)] != "none"]
     if silent:

@@ -61,7 +61,8 @@ def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise OrigaknitError(f"cannot create output folder: {exc.strerror}", source=str(out)) from None
+        raise OrigaknitError(f"cannot create output folder: {exc.strerror}",
+                             source=str(out)) from None
     temps: list[tuple[str, Path]] = []
     try:
         for fmt, data in rendered.items():

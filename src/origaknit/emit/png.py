@@ -138,7 +138,8 @@ def render_png(chart: Chart) -> bytes:
         f"{chart.source}  -  gauge {g} per cm ({g.stitches_per_cm * 10:g} x "
         f"{g.rows_per_cm * 10:g} per 10 cm)  -  {w} stitches x {h} rows "
         f"({w / g.stitches_per_cm:.1f} x {h / g.rows_per_cm:.1f} cm)",
-        "seen from the front (knit side); row 1 at the bottom is knitted first; stitch 1 at the left",
+        "seen from the front (knit side); row 1 at the bottom is knitted first; "
+        "stitch 1 at the left",
     ]
     key = [
         (FUSIBLE, "knit, main + fusible"), (KNIT, "knit, main only"), (PURL, "purl"),

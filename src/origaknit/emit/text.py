@@ -44,7 +44,8 @@ def render_text(chart: Chart) -> str:
     ]
     glyphs = glyph_layer(chart)
     digits = len(str(h))
-    rows = np.ascontiguousarray(glyphs, dtype="<U1").view(f"<U{w}")[:, 0].tolist() if w else [""] * h
+    rows = (np.ascontiguousarray(glyphs, dtype="<U1").view(f"<U{w}")[:, 0].tolist()
+            if w else [""] * h)
     for index in range(h - 1, -1, -1):
         number = str(index + 1).rjust(digits)
         lines.append(f"{number} {rows[index]} {number}")
@@ -63,7 +64,8 @@ def render_text(chart: Chart) -> str:
         lines.append(f"  {glyph:<3} {meaning}")
     if chart.joins:
         lines.append("")
-        lines.append("joins (seam these edges; stitch and row positions from the lower-left corner):")
+        lines.append("joins (seam these edges; stitch and row positions from the lower-left "
+                     "corner):")
         for join in chart.joins:
             (s1, r1), (s2, r2) = join.start, join.end
             lines.append(f"  {join.source}: stitch {s1:.1f}, row {r1:.1f} -> stitch {s2:.1f}, "

@@ -16,8 +16,9 @@ def read_pattern(path: str | Path, *, convention: str = "origaknit") -> CreasePa
     kind = READERS.get(path.suffix.lower())
     if kind is None:
         known = ", ".join(sorted(READERS))
-        raise PatternError(f"unknown file type {path.suffix or '(none)'!r}; origaknit reads {known}",
-                           source=str(path))
+        raise PatternError(
+            f"unknown file type {path.suffix or '(none)'!r}; origaknit reads {known}",
+            source=str(path))
     try:
         data = path.read_bytes()
     except FileNotFoundError:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, lru_cache
 from importlib import resources
 
 import yaml
@@ -68,9 +68,12 @@ class Convention:
     colors: tuple[tuple[RGB, str], ...]
 
     def assign(self, rgb: RGB) -> str | None:
+        return _nearest(self, rgb)
+
+    def _nearest(self, rgb: RGB) -> str | None:
         best: tuple[float, str] | None = None
         for ref, letter in self.colors:
-            dist = sum((a - b) ** 2 for a, b in zip(rgb, ref)) ** 0.5
+            dist = sum((a - b) ** 2 for a, b in zip(rgb, ref, strict=False)) ** 0.5
             if dist <= self.tolerance and (best is None or dist < best[0]):
                 best = (dist, letter)
         return best[1] if best else None
@@ -78,6 +81,12 @@ class Convention:
     def describe(self) -> str:
         parts = [f"{format_color(rgb)}={letter}" for rgb, letter in self.colors]
         return ", ".join(parts)
+
+
+@lru_cache(maxsize=4096)
+def _nearest(convention: Convention, rgb: RGB) -> str | None:
+    """Patterns reuse a handful of colours thousands of times: match each once."""
+    return convention._nearest(rgb)
 
 
 @cache

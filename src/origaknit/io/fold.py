@@ -101,8 +101,9 @@ def parse_fold(data: bytes, *, name: str = "pattern.fold") -> CreasePattern:
 def _read_coords(coords: list[Any]) -> list[tuple[float, float]]:
     points: list[tuple[float, float]] = []
     for index, vertex in enumerate(coords):
-        if (not isinstance(vertex, list) or len(vertex) not in (2, 3)
-                or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vertex)):
+        numbers = isinstance(vertex, list) and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in vertex)
+        if not numbers or len(vertex) not in (2, 3):
             raise PatternError(f"vertices_coords[{index}] must be 2 or 3 numbers, got {vertex!r}")
         if not all(math.isfinite(v) for v in vertex):
             raise PatternError(f"vertices_coords[{index}] is not finite: {vertex!r}")

@@ -54,10 +54,11 @@ def _local(tag: str) -> str:
 
 def _attr(elem: Element, name: str) -> str | None:
     """An attribute by local name, whatever namespace prefix the tool gave it."""
-    if name in elem.attrib:
-        return elem.attrib[name]
-    for key, value in elem.attrib.items():
-        if key.rsplit("}", 1)[-1] == name:
+    attrib = elem.attrib
+    if name in attrib:
+        return attrib[name]
+    for key, value in attrib.items():
+        if key[0] == "{" and key.rsplit("}", 1)[-1] == name:
             return value
     return None
 
@@ -380,7 +381,8 @@ def _root_matrix(root: Element) -> Affine:
     return np.diag([sx, sy, 1.0]) @ _translate(-vx, -vy)
 
 
-def parse_svg(data: bytes, *, name: str = "pattern.svg", convention: str = "origaknit") -> CreasePattern:
+def parse_svg(data: bytes, *, name: str = "pattern.svg",
+              convention: str = "origaknit") -> CreasePattern:
     """Parse SVG bytes into a crease pattern (mm, y up, lower-left at the origin)."""
     import defusedxml.ElementTree as SafeET
     from defusedxml import DefusedXmlException

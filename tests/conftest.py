@@ -1,0 +1,48 @@
+"""Shared fixtures: the shipped patterns, a pattern builder, and the golden-file switch."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+PATTERNS = ROOT / "patterns"
+GOLDEN = Path(__file__).resolve().parent / "golden"
+GAUGE = "3.2x4.1"
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption(
+        "--update-golden", action="store_true", default=False,
+        help="rewrite tests/golden/ from the current compiler instead of comparing",
+    )
+
+
+@pytest.fixture
+def update_golden(request: pytest.FixtureRequest) -> bool:
+    return bool(request.config.getoption("--update-golden"))
+
+
+def svg_patterns() -> list[Path]:
+    return sorted(PATTERNS.glob("*.svg"))
+
+
+def fold_twin(svg: Path) -> Path:
+    return PATTERNS / "fold" / f"{svg.stem}.fold"
+
+
+def square(*creases: tuple[float, float, float, float, str], size: float = 100.0):
+    """A square sheet (border edges) with the given creases, in mm, y up."""
+    from origaknit.model import CreasePattern
+
+    border = [(0, 0, size, 0), (size, 0, size, size), (size, size, 0, size), (0, size, 0, 0)]
+    segments = border + [c[:4] for c in creases]
+    letters = ["B"] * 4 + [c[4] for c in creases]
+    return CreasePattern.from_segments(segments, letters, name="test")
+
+
+def write(tmp_path: Path, name: str, text: str) -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path

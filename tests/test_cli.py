@@ -6,9 +6,10 @@ import sys
 
 import pytest
 from click.testing import CliRunner
-from conftest import PATTERNS, write
 
 from origaknit.cli import main
+
+from conftest import PATTERNS, write
 
 BASE = str(PATTERNS / "preliminary-base.svg")
 

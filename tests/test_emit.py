@@ -5,7 +5,6 @@ import json
 
 import numpy as np
 import pytest
-from conftest import GAUGE, PATTERNS
 from PIL import Image
 
 import origaknit
@@ -14,6 +13,8 @@ from origaknit.emit import parse_formats, write_outputs
 from origaknit.emit.png import COLOURS, render_png
 from origaknit.emit.text import render_text
 from origaknit.errors import OrigaknitError, UsageError
+
+from conftest import GAUGE, PATTERNS
 
 
 @pytest.fixture(scope="module")

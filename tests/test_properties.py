@@ -3,14 +3,15 @@
 import math
 
 import numpy as np
-from conftest import square
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from invariants import check_invariants
 
 import origaknit
 from origaknit.io.svg import parse_svg
 from origaknit.model import CreasePattern
+
+from conftest import square
+from invariants import check_invariants
 
 SIZE = 100.0
 gauges = st.tuples(st.floats(1.0, 6.0), st.floats(1.0, 6.0)).map(lambda g: f"{g[0]:.2f}x{g[1]:.2f}")

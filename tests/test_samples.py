@@ -5,11 +5,12 @@ import json
 
 import numpy as np
 import pytest
-from conftest import GAUGE, GOLDEN, PATTERNS, fold_twin, svg_patterns
-from invariants import check_invariants
 
 import origaknit
 from origaknit.emit.text import render_text
+
+from conftest import GAUGE, GOLDEN, PATTERNS, fold_twin, svg_patterns
+from invariants import check_invariants
 
 SAMPLES = [p for p in svg_patterns()]
 

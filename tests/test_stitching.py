@@ -2,12 +2,13 @@
 
 import numpy as np
 import pytest
-from conftest import square, write
-from invariants import check_invariants
 
 import origaknit
 from origaknit.errors import RulesError
 from origaknit.rules import load_rules
+
+from conftest import square, write
+from invariants import check_invariants
 
 G = "1x1"  # 10 mm cells: a 100 mm sheet is 10 x 10
 

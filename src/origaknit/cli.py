@@ -1,4 +1,4 @@
-"""The ``origaknit`` command: a thin shell over the library that formats errors and summaries.
+"""The ``origaknit`` command: a thin shell over the library that formats errors and progress.
 
 Heavy modules (numpy, shapely, svgpathtools, Pillow) are imported inside commands so that
 ``--help`` and ``--version`` answer at once.
@@ -6,9 +6,11 @@ Heavy modules (numpy, shapely, svgpathtools, Pillow) are imported inside command
 
 from __future__ import annotations
 
-import os
+import functools
 import sys
-from pathlib import Path
+import time
+from collections.abc import Callable
+from typing import Any
 
 import click
 
@@ -25,111 +27,340 @@ def _warn(message: str) -> None:
     click.echo(f"origaknit: warning: {message}", err=True)
 
 
+def _fail(exc: Exception) -> None:
+    """Print a refused request as one line and exit with its status."""
+    from .errors import OrigaknitError
+
+    if isinstance(exc, OrigaknitError):
+        _error(str(exc))
+        sys.exit(exc.exit_status)
+    _error(str(exc))
+    sys.exit(2)
+
+
 @click.group(context_settings=CONTEXT)
 @click.version_option(__version__, "-V", "--version", prog_name="origaknit")
 def main() -> None:
     """Compile origami crease patterns (SVG, FOLD) into knit charts for folding fabric.
 
     Charts are seen from the front (knit side), row 1 at the bottom is knitted first and
-    stitch 1 is at the left. Run `origaknit compile --help` to start.
+    stitch 1 is at the left. Start with `origaknit compile --help`.
     """
 
 
-@main.command("compile", context_settings=CONTEXT)
-@click.argument("patterns", nargs=-1, required=True, metavar="PATTERN...")
-@click.option("-g", "--gauge", required=True, metavar="SxR",
-              help="Stitches x rows per cm of relaxed plain knitting (3.2x4.1), or per 10 cm "
-                   "(32x41/10cm).")
-@click.option("-o", "--output-dir", default=".", show_default=True, metavar="DIR",
-              type=click.Path(file_okay=False), help="Folder for <stem>.chart.<ext> files.")
-@click.option("-f", "--format", "formats", default="json,txt,png", show_default=True,
-              metavar="LIST", help="Comma-separated outputs: json, txt, png.")
-@click.option("--rules", "rules_file", metavar="FILE", type=click.Path(dir_okay=False),
-              help="A YAML rule table laid over the built-in one (see the README).")
-@click.option("--width-mm", type=float, metavar="MM", help="Resize the sheet to this width.")
-@click.option("--scale", type=float, metavar="FACTOR",
-              help="Multiply every length; for a FOLD file without units, mm per file unit.")
-@click.option("--no-fusible", is_flag=True, help="Knit everything in the main yarn only.")
-@click.option("-q", "--quiet", is_flag=True, help="Print errors only.")
-def compile_command(patterns: tuple[str, ...], gauge: str, output_dir: str, formats: str,
-                    rules_file: str | None, width_mm: float | None, scale: float | None,
-                    no_fusible: bool, quiet: bool) -> None:
-    """Compile each PATTERN (.svg or .fold) into a knit chart.
+def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
+    """The options every compiling command shares; unset ones fall back to origaknit.yaml."""
+    options = [
+        click.option("-g", "--gauge", metavar="SxR",
+                     help="Stitches x rows per cm of relaxed plain knitting (3.2x4.1), or per "
+                          "10 cm (32x41/10cm)."),
+        click.option("-f", "--format", "format_", metavar="LIST",
+                     help="Comma-separated outputs: json, txt, png  [default: json,txt,png]"),
+        click.option("--rules", metavar="FILE",
+                     help="A YAML rule table laid over the built-in one (see the README)."),
+        click.option("--width-mm", type=float, metavar="MM",
+                     help="Resize the sheet to this width."),
+        click.option("--scale", type=float, metavar="FACTOR",
+                     help="Multiply every length; for a FOLD file without units, mm per unit."),
+        click.option("--fusible/--no-fusible", default=None,
+                     help="Hold heat-fusible yarn in the panels (default), or knit main yarn "
+                          "only."),
+        click.option("--machine", metavar="NAME", help="Machine profile  [default: sk840]"),
+        click.option("--convention", metavar="NAME",
+                     help="SVG colour convention  [default: origaknit]"),
+        click.option("--no-project", is_flag=True, help="Ignore origaknit.yaml project files."),
+        click.option("-r", "--recursive", is_flag=True, help="Look for patterns in subfolders."),
+    ]
+    for option in reversed(options):
+        command = option(command)
 
-    Example: origaknit compile patterns/preliminary-base.svg --gauge 3.2x4.1 -o out
-    """
-    from .compiler import compile as compile_pattern
-    from .emit import parse_formats, write_outputs
+    @functools.wraps(command)
+    def wrapper(**kwargs: Any) -> Any:
+        kwargs["cli_settings"] = {
+            "gauge": kwargs.pop("gauge"), "format": kwargs.pop("format_"),
+            "rules": kwargs.pop("rules"), "width-mm": kwargs.pop("width_mm"),
+            "scale": kwargs.pop("scale"), "fusible": kwargs.pop("fusible"),
+            "machine": kwargs.pop("machine"), "convention": kwargs.pop("convention"),
+        }
+        return command(**kwargs)
+
+    return wrapper
+
+
+def _jobs(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bool,
+          no_project: bool) -> list[Any]:
+    """Plan the jobs, checking every option that can be checked before compiling anything."""
+    from .batch import plan
+    from .emit import parse_formats
     from .errors import OrigaknitError
     from .gauge import Gauge
     from .rules import load_rules
 
     try:
-        parsed_gauge = Gauge.parse(gauge)
-        chosen = parse_formats(formats)
-        rules = load_rules(rules_file)
-        for label, value in (("--width-mm", width_mm), ("--scale", scale)):
+        for key in ("width-mm", "scale"):
+            value = cli_settings[key]
             if value is not None and not value > 0:
-                raise click.UsageError(f"{label} must be above zero")
-        if width_mm is not None and scale is not None:
-            raise click.UsageError("give --width-mm or --scale, not both")
-    except OrigaknitError as exc:
-        _error(str(exc))
-        sys.exit(exc.exit_status)
-    except click.UsageError as exc:
-        _error(exc.format_message())
-        sys.exit(2)
+                raise click.UsageError(f"--{key} must be above zero")
+        jobs = plan(patterns, cli_settings, recursive=recursive, use_project=not no_project)
+        for job in jobs:
+            s = job.settings
+            if s["width-mm"] is not None and s["scale"] is not None:
+                raise click.UsageError(f"{job.source}: give --width-mm or --scale, not both")
+            if s["gauge"] is None:
+                raise click.UsageError(
+                    f"{job.source}: no gauge: give --gauge SxR (e.g. 3.2x4.1, from a swatch) "
+                    "or set gauge in origaknit.yaml")
+            Gauge.parse(s["gauge"])
+            parse_formats(s["format"])
+            if s["rules"] is not None:
+                load_rules(s["rules"])
+    except (OrigaknitError, click.UsageError) as exc:
+        _fail(exc if isinstance(exc, OrigaknitError) else _usage(exc))
+    if not jobs:
+        _fail(_usage(click.UsageError("no pattern files (.svg, .fold) found")))
+    return jobs
+
+
+def _usage(exc: click.UsageError) -> Exception:
+    from .errors import UsageError
+
+    return UsageError(exc.format_message())
+
+
+class Progress:
+    """``[3/12] 0:04 patterns/x.svg`` on a terminal's stderr; silent otherwise."""
+
+    def __init__(self, total: int, enabled: bool) -> None:
+        self.total, self.done = total, 0
+        self.enabled = enabled and sys.stderr.isatty() and total > 1
+        self.start = time.monotonic()
+
+    def show(self, current: str) -> None:
+        if self.enabled:
+            elapsed = int(time.monotonic() - self.start)
+            line = f"[{self.done}/{self.total}] {elapsed // 60}:{elapsed % 60:02d} {current}"
+            sys.stderr.write("\r\033[K" + line[:120])
+            sys.stderr.flush()
+
+    def step(self) -> None:
+        self.done += 1
+
+    def clear(self) -> None:
+        if self.enabled:
+            sys.stderr.write("\r\033[K")
+            sys.stderr.flush()
+
+    def echo(self, text: str, err: bool = False) -> None:
+        self.clear()
+        click.echo(text, err=err)
+
+
+def _workers(jobs: int | None) -> int:
+    from .batch import default_workers
+
+    if jobs is not None and jobs < 1:
+        _fail(_usage(click.UsageError("-j must be 1 or more")))
+    return jobs or default_workers()
+
+
+@main.command("compile", context_settings=CONTEXT)
+@click.argument("patterns", nargs=-1, required=True, metavar="PATTERN...")
+@compile_options
+@click.option("-o", "--output-dir", default=".", show_default=True, metavar="DIR",
+              help="Folder for <stem>.chart.<ext> files; subfolders mirror the input tree.")
+@click.option("-j", "--jobs", type=int, metavar="N", help="Worker processes [default: CPUs].")
+@click.option("--fail-fast", is_flag=True, help="Stop at the first pattern that fails.")
+@click.option("-q", "--quiet", is_flag=True, help="Print errors only.")
+@click.option("-v", "--verbose", is_flag=True, help="Print the time of each stage.")
+def compile_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bool,
+                    no_project: bool, output_dir: str, jobs: int | None, fail_fast: bool,
+                    quiet: bool, verbose: bool) -> None:
+    """Compile each PATTERN (.svg or .fold file, folder, or glob) into a knit chart.
+
+    Example: origaknit compile patterns/preliminary-base.svg --gauge 3.2x4.1 -o out
+    """
+    from .batch import CompileWork, run
+
+    planned = _jobs(patterns, cli_settings, recursive, no_project)
+    progress = Progress(len(planned), not quiet)
+    results = []
     failed = 0
-    for pattern in patterns:
-        try:
-            chart = compile_pattern(pattern, parsed_gauge, width_mm=width_mm, scale=scale,
-                                    rules=rules, fusible=not no_fusible)
-            stem = _stem(pattern)
-            written = write_outputs(chart, output_dir, stem, chosen)
-        except OrigaknitError as exc:
+    progress.show(str(planned[0].source))
+    for result in run(planned, CompileWork(output_dir), workers=_workers(jobs)):
+        progress.step()
+        results.append(result)
+        if not result.ok:
             failed += 1
-            message = str(exc)
-            _error(message if exc.source else f"{pattern}: {message}")
-            continue
-        except Exception as exc:  # a bug: keep the one-line promise, allow a traceback on demand
-            if os.environ.get("ORIGAKNIT_DEBUG"):
-                raise
-            failed += 1
-            _error(f"{pattern}: internal error ({type(exc).__name__}: {exc}); please report it "
-                   "(set ORIGAKNIT_DEBUG=1 for a traceback)")
-            continue
-        for warning in chart.warnings:
-            _warn(f"{pattern}: {warning}")
-        if not quiet:
-            click.echo(_summary(pattern, chart, written))
+            progress.echo(f"origaknit: error: {result.error}", err=True)
+        else:
+            for warning in result.warnings:
+                progress.echo(f"origaknit: warning: {result.job.source}: {warning}", err=True)
+            if not quiet and len(planned) == 1:
+                progress.echo(_summary(result))
+            if verbose:
+                progress.echo(_timings(result))
+        if failed and fail_fast:
+            progress.echo("origaknit: stopping at the first failure (--fail-fast)", err=True)
+            break
+        if progress.done < len(planned):
+            progress.show(str(planned[progress.done].source))
+    progress.clear()
+    if not quiet and len(planned) > 1:
+        click.echo(_table(results, len(planned)))
     sys.exit(1 if failed else 0)
 
 
-def _stem(pattern: str) -> str:
-    name = Path(pattern).name
-    for suffix in (".svg", ".fold"):
-        if name.lower().endswith(suffix):
-            return name[: -len(suffix)]
-    return Path(pattern).stem
+def _summary(result: Any) -> str:
+    counts = result.counts
+    from .gauge import Gauge
 
-
-def _summary(pattern: str, chart: object, written: list[Path]) -> str:
-    from .chart import Chart
-
-    assert isinstance(chart, Chart)
-    counts = chart.counts()
-    g = chart.gauge
-    size = (f"{chart.width} stitches x {chart.height} rows "
-            f"({chart.width / g.stitches_per_cm:.1f} x {chart.height / g.rows_per_cm:.1f} cm)")
+    g = Gauge.parse(result.gauge)
+    size = (f"{result.width} stitches x {result.height} rows "
+            f"({result.width / g.stitches_per_cm:.1f} x {result.height / g.rows_per_cm:.1f} cm)")
     kinds = [f"knit {counts['k']} ({counts['fusible']} with fusible)", f"purl {counts['p']}",
              f"tuck {counts['t']}", f"left twist {counts['l']}", f"right twist {counts['r']}"]
     if counts["."]:
         kinds.append(f"no stitch {counts['.']}")
-    lines = [f"{pattern}: {size}", "  cells: " + ", ".join(kinds)]
-    if chart.warnings:
-        lines.append(f"  {len(chart.warnings)} warning(s), printed above")
-    lines.append("  wrote " + ", ".join(str(p) for p in written))
+    lines = [f"{result.job.source}: {size}", "  cells: " + ", ".join(kinds)]
+    if result.warnings:
+        lines.append(f"  {len(result.warnings)} warning(s), printed above")
+    lines.append("  wrote " + ", ".join(result.outputs))
     return "\n".join(lines)
+
+
+def _timings(result: Any) -> str:
+    parts = [f"{stage} {seconds * 1000:.0f} ms" for stage, seconds in result.timings.items()]
+    total = sum(result.timings.values()) * 1000
+    return f"  {result.job.source}: " + ", ".join(parts) + f" (total {total:.0f} ms)"
+
+
+def _table(results: list[Any], planned: int) -> str:
+    rows = [("file", "chart", "warnings", "status")]
+    for r in results:
+        if r.ok:
+            rows.append((str(r.job.source), f"{r.width} x {r.height}", str(len(r.warnings)), "ok"))
+        else:
+            rows.append((str(r.job.source), "-", "-", "failed"))
+    widths = [max(len(row[i]) for row in rows) for i in range(3)]
+    lines = [f"{a:<{widths[0]}}  {b:<{widths[1]}}  {c:<{widths[2]}}  {d}" for a, b, c, d in rows]
+    ok = sum(1 for r in results if r.ok)
+    failed = len(results) - ok
+    skipped = planned - len(results)
+    tail = f"{ok} compiled, {failed} failed" + (f", {skipped} not tried" if skipped else "")
+    return "\n".join(lines + [tail])
+
+
+@main.command("check", context_settings=CONTEXT)
+@click.argument("golden_dir", metavar="GOLDEN_DIR")
+@click.argument("patterns", nargs=-1, metavar="[PATTERNS]...")
+@compile_options
+@click.option("-o", "--output-dir", default=".", show_default=True, metavar="DIR",
+              help="Folder for <stem>.diff.png files of changed charts.")
+@click.option("--update", is_flag=True, help="Rewrite the golden charts from this compile.")
+@click.option("-j", "--jobs", type=int, metavar="N", help="Worker processes [default: CPUs].")
+@click.option("-q", "--quiet", is_flag=True, help="Print differences and errors only.")
+def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict[str, Any],
+                  recursive: bool, no_project: bool, output_dir: str, update: bool,
+                  jobs: int | None, quiet: bool) -> None:
+    """Compile PATTERNS (default: this folder, recursively) and compare with GOLDEN_DIR.
+
+    Goldens are <stem>.chart.json files laid out as `compile -o GOLDEN_DIR` writes them.
+    Exit status 1 on any changed chart, missing or extra golden, or pattern that no longer
+    compiles.
+    """
+    from pathlib import Path
+
+    from .batch import run
+    from .checking import CheckWork, extra_goldens
+
+    if not patterns:
+        patterns, recursive = (".",), True
+    planned = _jobs(patterns, cli_settings, recursive, no_project)
+    golden = Path(golden_dir)
+    if not update and not golden.is_dir():
+        _fail(_usage(click.UsageError(f"{golden_dir}: no such golden folder (create it with "
+                                      "--update)")))
+    progress = Progress(len(planned), not quiet)
+    tally: dict[str, int] = {}
+    for result in run(planned, CheckWork(golden_dir, output_dir, update),
+                      workers=_workers(jobs)):
+        progress.step()
+        status = result.extra["status"]
+        tally[status] = tally.get(status, 0) + 1
+        if status == "same":
+            if not quiet:
+                progress.echo(f"{result.job.source}: same")
+        elif status == "updated":
+            if not quiet:
+                progress.echo(f"{result.job.source}: golden written")
+        else:
+            progress.echo(result.extra["report"])
+        if progress.done < len(planned):
+            progress.show(str(planned[progress.done].source))
+    progress.clear()
+    for path in extra_goldens(golden, planned, remove=update):
+        tally["extra golden"] = tally.get("extra golden", 0) + 1
+        if update:
+            click.echo(f"{path}: removed (no pattern compiles to it)")
+        else:
+            click.echo(f"{path}: extra golden: no pattern compiles to it")
+    order = ["same", "updated", "changed", "missing golden", "no longer compiles",
+             "extra golden"]
+    summary = ", ".join(f"{tally[k]} {k}" for k in order if tally.get(k))
+    click.echo(f"check: {summary}")
+    bad = sum(n for k, n in tally.items() if k not in ("same", "updated"))
+    if update:
+        bad = tally.get("no longer compiles", 0)
+    sys.exit(1 if bad else 0)
+
+
+@main.command("diff", context_settings=CONTEXT)
+@click.argument("was", metavar="A.chart.json")
+@click.argument("now", metavar="B.chart.json")
+@click.option("--png", "png_path", metavar="FILE", help="Also write the changed cells as a PNG.")
+def diff_command(was: str, now: str, png_path: str | None) -> None:
+    """Report the cells that differ from chart A to chart B (exit 1 if any)."""
+    from .chart import read_chart
+    from .errors import OrigaknitError
+    from .golden import compare, render_diff_png
+
+    try:
+        diff = compare(read_chart(was), read_chart(now))
+    except OrigaknitError as exc:
+        _fail(exc)
+    if diff.same:
+        click.echo(f"{now}: same as {was}")
+        sys.exit(0)
+    click.echo(diff.report(f"{was} -> {now}"))
+    if png_path:
+        from .emit import write_bytes
+
+        try:
+            write_bytes(png_path, render_diff_png(diff))
+        except OrigaknitError as exc:
+            _fail(exc)
+    sys.exit(1)
+
+
+@main.command("config", context_settings=CONTEXT)
+@click.argument("patterns", nargs=-1, required=True, metavar="PATTERN...")
+@compile_options
+def config_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bool,
+                   no_project: bool) -> None:
+    """Print the effective compile settings for each PATTERN, and where each comes from."""
+    from .batch import plan
+    from .errors import OrigaknitError
+    from .settings import find_project
+
+    try:
+        jobs = plan(patterns, cli_settings, recursive=recursive, use_project=not no_project)
+    except OrigaknitError as exc:
+        _fail(exc)
+    for job in jobs:
+        project = None if no_project else find_project(job.source)
+        where = f"project file {project}" if project else "no project file"
+        click.echo(f"{job.source} ({where}):")
+        click.echo(job.settings.describe())
 
 
 if __name__ == "__main__":  # pragma: no cover

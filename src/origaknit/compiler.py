@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import os
+import time
 from pathlib import Path
 
 from .chart import Chart, Join
@@ -28,13 +29,16 @@ def compile(  # noqa: A001 - the library's verb; shadowing the builtin is delibe
     fusible: bool = True,
     convention: str = "origaknit",
     machine: str = "sk840",
+    timings: dict[str, float] | None = None,
 ) -> Chart:
     """Compile a crease pattern (a file path or a :class:`CreasePattern`) into a knit chart.
 
     ``gauge`` is ``"3.2x4.1"`` (stitches x rows per cm), ``"32x41/10cm"`` or a :class:`Gauge`.
     ``width_mm`` resizes the sheet to that width; ``scale`` multiplies every length (for a FOLD
-    file without physical units, one file unit is read as ``scale`` mm).
+    file without physical units, one file unit is read as ``scale`` mm). ``timings``, if
+    given, receives the seconds spent in each stage.
     """
+    clock = _Clock(timings)
     gauge = Gauge.parse(gauge)
     table = rules if isinstance(rules, Rules) else load_rules(rules)
     if isinstance(source, CreasePattern):
@@ -46,12 +50,17 @@ def compile(  # noqa: A001 - the library's verb; shadowing the builtin is delibe
         pattern = read_pattern(source, convention=convention)
         name = Path(source).name
         label = str(source)
+    clock.lap("read")
     pattern = merge_collinear(pattern)
+    clock.lap("cleanup")
     try:
         pattern, sheet = _sized(pattern, width_mm, scale)
+        clock.lap("sheet")
         grid = Grid.over(sheet, gauge)
         _check_fit(grid, sheet, gauge, machine)
+        clock.lap("grid")
         layers = stitch_layers(pattern, sheet, grid, table, fusible=fusible)
+        clock.lap("rules")
     except (PatternError, FitError) as exc:
         exc.source = exc.source or label
         raise
@@ -73,6 +82,20 @@ def compile(  # noqa: A001 - the library's verb; shadowing the builtin is delibe
         crease_index=layers.crease_index,
         crease_sources=tuple(c.describe() for c in pattern.creases),
     )
+
+
+class _Clock:
+    """Stage timings for ``-v``; costs nothing when nobody asked."""
+
+    def __init__(self, sink: dict[str, float] | None) -> None:
+        self.sink = sink
+        self.last = time.perf_counter()
+
+    def lap(self, stage: str) -> None:
+        if self.sink is not None:
+            now = time.perf_counter()
+            self.sink[stage] = self.sink.get(stage, 0.0) + now - self.last
+            self.last = now
 
 
 def _sized(pattern: CreasePattern, width_mm: float | None,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import tempfile
+import time
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
@@ -53,11 +54,17 @@ def output_paths(stem: str, out_dir: str | Path, formats: Iterable[str]) -> dict
 
 
 def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
-                  formats: Iterable[str] = DEFAULT_FORMATS) -> list[Path]:
+                  formats: Iterable[str] = DEFAULT_FORMATS,
+                  timings: dict[str, float] | None = None) -> list[Path]:
     """Render every format first, then move them into place; on any failure nothing is left."""
     formats = parse_formats(list(formats))
     out = Path(out_dir)
-    rendered = {f: FORMATS[f][1](chart) for f in formats}
+    rendered = {}
+    for fmt in formats:
+        start = time.perf_counter()
+        rendered[fmt] = FORMATS[fmt][1](chart)
+        if timings is not None:
+            timings[fmt] = time.perf_counter() - start
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -78,3 +85,21 @@ def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
         for _, temp in temps:
             temp.unlink(missing_ok=True)
         raise OrigaknitError(f"cannot write outputs: {exc.strerror}", source=str(out)) from None
+
+
+def write_bytes(path: str | Path, data: bytes) -> Path:
+    """Write one file atomically (temp file + rename), creating its folder."""
+    target = Path(path)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+        try:
+            with os.fdopen(fd, "wb") as handle:
+                handle.write(data)
+            os.replace(name, target)
+        except BaseException:
+            Path(name).unlink(missing_ok=True)
+            raise
+    except OSError as exc:
+        raise OrigaknitError(f"cannot write: {exc.strerror}", source=str(target)) from None
+    return target

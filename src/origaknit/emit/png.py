@@ -128,7 +128,8 @@ def _body(chart: Chart, c: int) -> np.ndarray:
     return body
 
 
-def render_png(chart: Chart) -> bytes:
+def render_png(chart: Chart, note: str | None = None) -> bytes:
+    """The chart picture; ``note`` adds a third title line (a diff's legend, say)."""
     c = cell_size(chart)
     w, h = chart.width, chart.height
     font = _font(max(9, min(c - 2, 14)))
@@ -141,6 +142,8 @@ def render_png(chart: Chart) -> bytes:
         "seen from the front (knit side); row 1 at the bottom is knitted first; "
         "stitch 1 at the left",
     ]
+    if note:
+        title.append(note)
     key = [
         (FUSIBLE, "knit, main + fusible"), (KNIT, "knit, main only"), (PURL, "purl"),
         (TUCK_LOW, "tuck (2 rows)"), (LT_L, "left twist"), (RT_L, "right twist"),
@@ -149,7 +152,7 @@ def render_png(chart: Chart) -> bytes:
     num_w = int(font.getlength(str(h))) + 8
     pad = 12
     body = _body(chart, c)
-    x0, y0 = pad + num_w, pad + 2 * 22 + 8
+    x0, y0 = pad + num_w, pad + len(title) * 22 + 8
     key_item = 2 * 16 + 6
     key_width = sum(key_item + int(font.getlength(label)) + 16 for _, label in key)
     title_width = max(int(title_font.getlength(t)) for t in title)

@@ -1,0 +1,197 @@
+"""Batch compiles: inputs (files, folders, globs) -> jobs -> results, serial or in parallel.
+
+Inputs are processed in sorted order and the output folder mirrors the input tree, so the
+same inputs give the same files whatever the number of worker processes.
+"""
+
+from __future__ import annotations
+
+import glob
+import os
+from collections.abc import Callable, Iterable, Iterator, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .errors import OrigaknitError, UsageError
+from .io import READERS
+from .settings import Settings, settings_for
+
+_GLOB_CHARS = set("*?[")
+
+
+@dataclass(frozen=True)
+class Job:
+    """One pattern to compile, and where its outputs go relative to the output folder."""
+
+    source: Path
+    subdir: str  # posix path under the output folder ('' for the top)
+    settings: Settings
+
+    @property
+    def stem(self) -> str:
+        name = self.source.name
+        for suffix in READERS:
+            if name.lower().endswith(suffix):
+                return name[: -len(suffix)]
+        return self.source.stem
+
+    @property
+    def key(self) -> str:
+        """The output name without suffix, e.g. ``fold/miura``: two jobs must not share it."""
+        return f"{self.subdir}/{self.stem}" if self.subdir else self.stem
+
+
+@dataclass
+class Result:
+    """What one job did; ``error`` is set when the pattern failed to compile."""
+
+    job: Job
+    width: int = 0
+    height: int = 0
+    counts: dict[str, int] = field(default_factory=dict)
+    warnings: tuple[str, ...] = ()
+    outputs: tuple[str, ...] = ()
+    error: str | None = None
+    timings: dict[str, float] = field(default_factory=dict)
+    extra: dict[str, Any] = field(default_factory=dict)
+    gauge: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.error is None
+
+
+def _is_pattern(path: Path) -> bool:
+    return path.is_file() and path.suffix.lower() in READERS
+
+
+def collect(inputs: Iterable[str], *, recursive: bool = False) -> list[tuple[Path, str]]:
+    """Expand files, folders and globs into (pattern file, output subfolder), sorted."""
+    found: dict[Path, tuple[Path, str]] = {}
+
+    def add(path: Path, root: Path | None) -> None:
+        subdir = ""
+        if root is not None:
+            rel = path.parent.resolve().relative_to(root.resolve())
+            subdir = "" if str(rel) == "." else rel.as_posix()
+        found.setdefault(path.resolve(), (path, subdir))
+
+    for text in inputs:
+        path = Path(text)
+        if path.is_dir():
+            walker = path.rglob("*") if recursive else path.glob("*")
+            for child in walker:
+                if _is_pattern(child) and not _hidden(child.relative_to(path)):
+                    add(child, path)
+        elif not path.exists() and _GLOB_CHARS & set(text):
+            root = _static_root(text)
+            matches = [Path(m) for m in glob.glob(text, recursive=True)]
+            patterns = [m for m in matches if _is_pattern(m)]
+            if not patterns:
+                raise UsageError(f"{text}: no pattern files match")
+            for match in patterns:
+                add(match, root)
+        else:
+            add(path, None)  # a missing or odd file is reported by its compile
+    return sorted(found.values(), key=lambda item: (item[1], str(item[0])))
+
+
+def _hidden(rel: Path) -> bool:
+    return any(part.startswith(".") for part in rel.parts)
+
+
+def _static_root(pattern: str) -> Path:
+    parts = []
+    for part in Path(pattern).parts:
+        if _GLOB_CHARS & set(part):
+            break
+        parts.append(part)
+    return Path(*parts) if parts else Path(".")
+
+
+def plan(inputs: Iterable[str], cli: Mapping[str, Any], *, recursive: bool = False,
+         use_project: bool = True) -> list[Job]:
+    """Jobs for the inputs, refusing two inputs that would write the same output name."""
+    jobs = [Job(path, subdir, settings_for(path, cli, use_project=use_project))
+            for path, subdir in collect(inputs, recursive=recursive)]
+    seen: dict[str, Job] = {}
+    for job in jobs:
+        other = seen.get(job.key)
+        if other is not None:
+            raise UsageError(
+                f"{other.source} and {job.source} would both write {job.key}.chart.*; "
+                "rename one or compile them into different folders")
+        seen[job.key] = job
+    return jobs
+
+
+def compile_job(job: Job, timings: dict[str, float] | None = None):  # -> Chart
+    """Compile one job's pattern with its settings."""
+    from .compiler import compile as compile_pattern
+
+    s = job.settings
+    if s["gauge"] is None:
+        raise UsageError("no gauge: give --gauge SxR or set gauge in origaknit.yaml")
+    return compile_pattern(job.source, s["gauge"], width_mm=s["width-mm"], scale=s["scale"],
+                           rules=s["rules"], fusible=s["fusible"], convention=s["convention"],
+                           machine=s["machine"], timings=timings)
+
+
+def _compile_and_write(job: Job, output_dir: str) -> Result:
+    from .emit import write_outputs
+
+    result = Result(job)
+    timings: dict[str, float] = {}
+    try:
+        chart = compile_job(job, timings)
+        written = write_outputs(chart, Path(output_dir) / job.subdir, job.stem,
+                                job.settings["format"].split(","), timings)
+    except OrigaknitError as exc:
+        result.error = str(exc) if exc.source else f"{job.source}: {exc}"
+        return result
+    except Exception as exc:  # noqa: BLE001 - a bug must not stop the batch
+        if os.environ.get("ORIGAKNIT_DEBUG"):
+            raise
+        result.error = (f"{job.source}: internal error ({type(exc).__name__}: {exc}); please "
+                        "report it (set ORIGAKNIT_DEBUG=1 for a traceback)")
+        return result
+    result.width, result.height = chart.width, chart.height
+    result.counts = chart.counts()
+    result.warnings = chart.warnings
+    result.outputs = tuple(str(p) for p in written)
+    result.timings = timings
+    result.gauge = str(chart.gauge)
+    return result
+
+
+def run(jobs: list[Job], work: Callable[[Job], Result], *, workers: int = 1) -> Iterator[Result]:
+    """Results in job order; ``workers`` > 1 spreads the jobs over processes."""
+    if workers <= 1 or len(jobs) <= 1:
+        for job in jobs:
+            yield work(job)
+        return
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
+        futures = [pool.submit(work, job) for job in jobs]
+        try:
+            for future in futures:
+                yield future.result()
+        finally:
+            for future in futures:
+                future.cancel()
+
+
+class CompileWork:
+    """A picklable job runner for :func:`run` that compiles and writes outputs."""
+
+    def __init__(self, output_dir: str) -> None:
+        self.output_dir = output_dir
+
+    def __call__(self, job: Job) -> Result:
+        return _compile_and_write(job, self.output_dir)
+
+
+def default_workers() -> int:
+    return os.cpu_count() or 1

@@ -1,0 +1,82 @@
+"""``origaknit check``: compile jobs and hold them against a folder of golden charts."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from .batch import Job, Result, compile_job
+from .chart import read_chart
+from .errors import OrigaknitError
+
+
+def golden_path(golden_dir: str | Path, job: Job) -> Path:
+    return Path(golden_dir) / job.subdir / f"{job.stem}.chart.json"
+
+
+class CheckWork:
+    """A picklable runner: compile one job, compare (or update) its golden chart."""
+
+    def __init__(self, golden_dir: str, output_dir: str, update: bool) -> None:
+        self.golden_dir, self.output_dir, self.update = golden_dir, output_dir, update
+
+    def __call__(self, job: Job) -> Result:
+        from .emit import write_bytes
+        from .golden import compare, render_diff_png
+
+        result = Result(job)
+        golden = golden_path(self.golden_dir, job)
+        try:
+            chart = compile_job(job)
+        except OrigaknitError as exc:
+            message = str(exc) if exc.source else f"{job.source}: {exc}"
+            result.error = message
+            result.extra = {"status": "no longer compiles",
+                            "report": f"{job.source}: no longer compiles: {message}"}
+            return result
+        except Exception as exc:  # noqa: BLE001 - a bug must not stop the check
+            if os.environ.get("ORIGAKNIT_DEBUG"):
+                raise
+            result.error = f"internal error ({type(exc).__name__}: {exc})"
+            result.extra = {"status": "no longer compiles",
+                            "report": f"{job.source}: no longer compiles: {result.error}"}
+            return result
+        result.width, result.height = chart.width, chart.height
+        if self.update:
+            write_bytes(golden, chart.to_json().encode("utf-8"))
+            result.extra = {"status": "updated", "report": ""}
+            return result
+        if not golden.exists():
+            result.extra = {"status": "missing golden",
+                            "report": f"{job.source}: missing golden {golden} (run check "
+                                      "--update to create it)"}
+            return result
+        try:
+            diff = compare(read_chart(golden), chart)
+        except OrigaknitError as exc:
+            result.extra = {"status": "changed", "report": f"{job.source}: {exc}"}
+            return result
+        if diff.same:
+            result.extra = {"status": "same", "report": ""}
+            return result
+        picture = Path(self.output_dir) / job.subdir / f"{job.stem}.diff.png"
+        report = diff.report(str(job.source))
+        try:
+            write_bytes(picture, render_diff_png(diff))
+            report += f"\n  changed cells drawn in {picture}"
+        except OrigaknitError as exc:
+            report += f"\n  (no diff picture: {exc})"
+        result.extra = {"status": "changed", "report": report}
+        return result
+
+
+def extra_goldens(golden_dir: Path, jobs: list[Job], *, remove: bool = False) -> list[Path]:
+    """Golden charts that no job compiles to (removed when updating)."""
+    if not golden_dir.is_dir():
+        return []
+    expected = {golden_path(golden_dir, job).resolve() for job in jobs}
+    extra = sorted(p for p in golden_dir.rglob("*.chart.json") if p.resolve() not in expected)
+    if remove:
+        for path in extra:
+            path.unlink()
+    return extra

@@ -1,0 +1,128 @@
+"""Golden-chart regression: compare charts by content and report what changed, cell by cell.
+
+Charts compare by their stitch, yarn and unit layers, size and gauge - never by bytes - so a new
+optional field in the chart JSON does not break a golden set.
+"""
+
+from __future__ import annotations
+
+import io
+from collections import Counter
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import chart as C
+from .chart import Chart
+from .placement import Placement
+
+_NAMES = {C.KNIT: "knit", C.PURL: "purl", C.TUCK: "tuck", C.LEFT_TWIST: "left twist",
+          C.RIGHT_TWIST: "right twist", C.NO_STITCH: "no stitch"}
+
+
+def cell_label(stitch: str, yarn: str, unit: str, *, with_unit: bool = False) -> str:
+    label = _NAMES.get(stitch, stitch)
+    if yarn == C.FUSIBLE:
+        label += " + fusible"
+    if with_unit and unit != C.NO_UNIT:
+        label += f" (unit cell {unit})"
+    return label
+
+
+@dataclass
+class ChartDiff:
+    """Differences between a golden chart (``was``) and the current one (``now``)."""
+
+    was: Chart
+    now: Chart
+    changed: np.ndarray  # (rows, stitches) bool over the current chart's grid
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def same(self) -> bool:
+        return not self.notes and not self.changed.any()
+
+    def cells(self) -> list[tuple[int, int, str, str]]:
+        """(row, stitch, was, now) for every changed cell, counted from 1, bottom row first."""
+        out = []
+        h, w = self.was.height, self.was.width
+        for r, s in np.argwhere(self.changed):
+            r, s = int(r), int(s)
+            now = self.now.stitches[r, s], self.now.yarns[r, s], self.now.units[r, s]
+            was = ((self.was.stitches[r, s], self.was.yarns[r, s], self.was.units[r, s])
+                   if r < h and s < w else None)
+            unit_only = was is not None and was[:2] == now[:2]
+            out.append((r + 1, s + 1,
+                        cell_label(*was, with_unit=unit_only) if was else "(outside old chart)",
+                        cell_label(*now, with_unit=unit_only)))
+        return out
+
+    def report(self, name: str, limit: int = 20) -> str:
+        lines = [f"{name}: chart changed"]
+        lines.extend(f"  {note}" for note in self.notes)
+        cells = self.cells()
+        if cells:
+            lines[0] += f" ({len(cells)} cell{'s' if len(cells) != 1 else ''})"
+            placement = _placement(self.now)
+            for row, stitch, was, now in cells[:limit]:
+                needle = f", needle {placement.needle(stitch)}" if placement else ""
+                lines.append(f"  row {row}, stitch {stitch}{needle}: {was} -> {now}")
+            if len(cells) > limit:
+                lines.append(f"  ... and {len(cells) - limit} more")
+            counts = Counter((was, now) for _, _, was, now in cells)
+            kinds = ", ".join(f"{was} -> {now}: {n}"
+                              for (was, now), n in sorted(counts.items(), key=lambda kv: (-kv[1],
+                                                                                          kv[0])))
+            lines.append(f"  changed cells by kind: {kinds}")
+        return "\n".join(lines)
+
+
+def _placement(chart: Chart) -> Placement | None:
+    try:
+        return Placement.centred(chart.width)
+    except Exception:  # noqa: BLE001 - a chart wider than the bed still gets a report
+        return None
+
+
+def compare(was: Chart, now: Chart) -> ChartDiff:
+    notes = []
+    if (was.width, was.height) != (now.width, now.height):
+        notes.append(f"size {was.width} x {was.height} -> {now.width} x {now.height} "
+                     "(stitches x rows)")
+    if was.gauge != now.gauge:
+        notes.append(f"gauge {was.gauge} -> {now.gauge}")
+    if was.joins != now.joins:
+        notes.append(f"joins changed ({len(was.joins)} -> {len(now.joins)})")
+    h, w = min(was.height, now.height), min(was.width, now.width)
+    changed = np.ones((now.height, now.width), dtype=bool)
+    overlap = np.zeros((h, w), dtype=bool)
+    for layer in ("stitches", "yarns", "units"):
+        overlap |= getattr(was, layer)[:h, :w] != getattr(now, layer)[:h, :w]
+    changed[:h, :w] = overlap
+    return ChartDiff(was, now, changed, notes)
+
+
+def render_diff_png(diff: ChartDiff) -> bytes:
+    """The current chart with changed cells outlined in magenta and the rest faded."""
+    from PIL import Image
+
+    from .emit.png import render_png
+
+    count = int(diff.changed.sum())
+    note = (f"changes against the golden chart: {count} cell{'s' if count != 1 else ''} "
+            "outlined in magenta; unchanged cells faded")
+    image = Image.open(io.BytesIO(render_png(diff.now, note)))
+    x0, y0, c, w, h = (int(v) for v in image.text["origaknit"].split(","))
+    pixels = np.asarray(image.convert("RGB")).astype(np.float32)
+    body = pixels[y0:y0 + h * c, x0:x0 + w * c]
+    keep = np.repeat(np.repeat(diff.changed[::-1], c, axis=0), c, axis=1)[..., None]
+    body[:] = np.where(keep, body, body * 0.35 + 255 * 0.65)
+    edge = max(2, c // 6)
+    tile = np.zeros((c, c), dtype=bool)
+    tile[:edge], tile[-edge:], tile[:, :edge], tile[:, -edge:] = True, True, True, True
+    outline = np.kron(diff.changed[::-1], tile).astype(bool)
+    body[outline] = (230, 0, 200)
+    out = Image.fromarray(pixels.astype(np.uint8))
+    buffer = io.BytesIO()
+    out.save(buffer, format="PNG")
+    return buffer.getvalue()

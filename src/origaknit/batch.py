@@ -139,14 +139,16 @@ def compile_job(job: Job, timings: dict[str, float] | None = None):  # -> Chart
 
 
 def _compile_and_write(job: Job, output_dir: str) -> Result:
-    from .emit import write_outputs
+    from .emit import Context, write_outputs
 
     result = Result(job)
     timings: dict[str, float] = {}
     try:
         chart = compile_job(job, timings)
         written = write_outputs(chart, Path(output_dir) / job.subdir, job.stem,
-                                job.settings["format"].split(","), timings)
+                                job.settings["format"].split(","), timings,
+                                Context(job.settings["machine"], job.settings["first-needle"],
+                                        job.settings["tension"]))
     except OrigaknitError as exc:
         result.error = str(exc) if exc.source else f"{job.source}: {exc}"
         return result

@@ -55,7 +55,8 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
                      help="Stitches x rows per cm of relaxed plain knitting (3.2x4.1), or per "
                           "10 cm (32x41/10cm)."),
         click.option("-f", "--format", "format_", metavar="LIST",
-                     help="Comma-separated outputs: json, txt, png  [default: json,txt,png]"),
+                     help="Comma-separated outputs: json, txt, png, instructions, plan  "
+                          "[default: json,txt,png]"),
         click.option("--rules", metavar="FILE",
                      help="A YAML rule table laid over the built-in one (see the README)."),
         click.option("--width-mm", type=float, metavar="MM",
@@ -65,7 +66,13 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
         click.option("--fusible/--no-fusible", default=None,
                      help="Hold heat-fusible yarn in the panels (default), or knit main yarn "
                           "only."),
-        click.option("--machine", metavar="NAME", help="Machine profile  [default: sk840]"),
+        click.option("--machine", metavar="NAME",
+                     help="Machine profile: sk840, sk840-noribber or a .yaml file "
+                          "[default: sk840]"),
+        click.option("--first-needle", metavar="NEEDLE",
+                     help="Needle of chart stitch 1, e.g. R40 [default: centred on 0]"),
+        click.option("--tension", metavar="DIAL",
+                     help="Tension dial setting of the gauge swatch, for the instructions."),
         click.option("--convention", metavar="NAME",
                      help="SVG colour convention  [default: origaknit]"),
         click.option("--no-project", is_flag=True, help="Ignore origaknit.yaml project files."),
@@ -81,6 +88,7 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
             "rules": kwargs.pop("rules"), "width-mm": kwargs.pop("width_mm"),
             "scale": kwargs.pop("scale"), "fusible": kwargs.pop("fusible"),
             "machine": kwargs.pop("machine"), "convention": kwargs.pop("convention"),
+            "first-needle": kwargs.pop("first_needle"), "tension": kwargs.pop("tension"),
         }
         return command(**kwargs)
 
@@ -94,6 +102,8 @@ def _jobs(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bo
     from .emit import parse_formats
     from .errors import OrigaknitError
     from .gauge import Gauge
+    from .machine import load_machine
+    from .placement import needle_index
     from .rules import load_rules
 
     try:
@@ -114,6 +124,9 @@ def _jobs(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bo
             parse_formats(s["format"])
             if s["rules"] is not None:
                 load_rules(s["rules"])
+            load_machine(s["machine"])
+            if s["first-needle"] is not None:
+                needle_index(s["first-needle"])
     except (OrigaknitError, click.UsageError) as exc:
         _fail(exc if isinstance(exc, OrigaknitError) else _usage(exc))
     if not jobs:

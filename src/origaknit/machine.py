@@ -1,14 +1,35 @@
-"""Machine profiles (YAML data shipped in the package): what a chart must fit."""
+"""Machine profiles (YAML data shipped in the package, or the user's own file): the bed, its
+carriages, stitch methods and limits. Unverified values stay flagged here, in one place, and
+the instructions repeat the flag ("swatch first")."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
+from pathlib import Path
+from typing import Any
 
 import yaml
 
-from .errors import UsageError
+from .errors import OrigaknitError, UsageError
+
+METHODS = ("purl_ribber", "purl_reform", "tuck_cam", "tuck_hand", "twist", "cast_on",
+           "bind_off", "increase", "decrease")
+
+
+@dataclass(frozen=True)
+class Method:
+    text: str
+    verified: bool
+
+
+@dataclass(frozen=True)
+class Carriage:
+    name: str
+    tuck_cam: bool
+    knits_ribber: bool
+    verified: bool = True
 
 
 @dataclass(frozen=True)
@@ -17,6 +38,22 @@ class Machine:
     name: str
     needles: int
     needle_pitch_mm: float
+    start_side: str = "right"
+    ribber: str | None = None
+    main: Carriage = Carriage("main carriage", True, False)
+    intarsia: Carriage | None = None
+    tuck_loops_per_needle: int = 3
+    min_block_stitches: int = 1
+    max_balls_per_row: int = 12
+    max_carry_stitches: int = 6
+    methods: tuple[tuple[str, Method], ...] = ()
+    yarns: tuple[tuple[str, dict[str, Any]], ...] = ()
+
+    def method(self, name: str) -> Method:
+        return dict(self.methods)[name]
+
+    def yarn(self, name: str) -> dict[str, Any]:
+        return dict(self.yarns).get(name, {})
 
 
 def known_machines() -> list[str]:
@@ -26,8 +63,54 @@ def known_machines() -> list[str]:
 
 @cache
 def load_machine(key: str = "sk840") -> Machine:
-    if key not in known_machines():
-        raise UsageError(f"unknown machine {key!r}; known: {', '.join(known_machines())}")
-    text = resources.files("origaknit").joinpath(f"data/machines/{key}.yaml").read_text("utf-8")
-    data = yaml.safe_load(text)
-    return Machine(key, str(data["name"]), int(data["needles"]), float(data["needle_pitch_mm"]))
+    """A shipped profile by name (``sk840``, ``sk840-noribber``) or a YAML file path."""
+    if key.endswith((".yaml", ".yml")):
+        path = Path(key)
+        try:
+            text = path.read_text("utf-8")
+        except OSError as exc:
+            raise UsageError(f"cannot read machine profile: {exc.strerror}", source=key) from None
+    elif key in known_machines():
+        text = resources.files("origaknit").joinpath(f"data/machines/{key}.yaml").read_text("utf-8")
+    else:
+        raise UsageError(f"unknown machine {key!r}; known: {', '.join(known_machines())} "
+                         "(or a profile .yaml file)")
+    try:
+        data = yaml.safe_load(text)
+        return _build(key, data)
+    except (yaml.YAMLError, KeyError, TypeError, ValueError) as exc:
+        raise OrigaknitError(f"malformed machine profile ({exc})", source=key) from None
+
+
+def _carriage(data: dict[str, Any]) -> Carriage:
+    return Carriage(str(data["name"]), bool(data.get("tuck_cam", False)),
+                    bool(data.get("knits_ribber", False)), bool(data.get("verified", True)))
+
+
+def _build(key: str, data: dict[str, Any]) -> Machine:
+    side = str(data.get("start_side", "right"))
+    if side not in ("left", "right"):
+        raise ValueError(f"start_side must be left or right, not {side!r}")
+    carriages = data.get("carriages") or {}
+    limits = data.get("limits") or {}
+    methods = data.get("methods") or {}
+    missing = [m for m in METHODS if m not in methods]
+    if missing:
+        raise ValueError(f"methods missing: {', '.join(missing)}")
+    return Machine(
+        key=key,
+        name=str(data["name"]),
+        needles=int(data["needles"]),
+        needle_pitch_mm=float(data["needle_pitch_mm"]),
+        start_side=side,
+        ribber=data.get("ribber"),
+        main=_carriage(carriages["main"]),
+        intarsia=_carriage(carriages["intarsia"]) if carriages.get("intarsia") else None,
+        tuck_loops_per_needle=int(limits.get("tuck_loops_per_needle", 3)),
+        min_block_stitches=int(limits.get("min_block_stitches", 1)),
+        max_balls_per_row=int(limits.get("max_balls_per_row", 12)),
+        max_carry_stitches=int(limits.get("max_carry_stitches", 6)),
+        methods=tuple((name, Method(" ".join(str(m["text"]).split()), bool(m.get("verified"))))
+                      for name, m in methods.items()),
+        yarns=tuple((name, dict(y)) for name, y in (data.get("yarns") or {}).items()),
+    )

@@ -65,6 +65,8 @@ OPTIONS: dict[str, tuple[Callable[[Any], Any], Any]] = {
     "fusible": (_flag, True),
     "machine": (_text, "sk840"),
     "convention": (_text, "origaknit"),
+    "first-needle": (_text, None),
+    "tension": (_text, None),
 }
 _PATH_OPTIONS = ("rules",)
 

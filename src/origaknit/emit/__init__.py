@@ -7,32 +7,62 @@ import tempfile
 import time
 from collections.abc import Callable, Iterable
 from pathlib import Path
+from typing import Any
 
 from ..chart import Chart
 from ..errors import OrigaknitError, UsageError
 
 
-def _json(chart: Chart) -> bytes:
+class Context:
+    """What machine-level formats need beyond the chart; the plan is built once and shared."""
+
+    def __init__(self, machine: str = "sk840", first_needle: str | None = None,
+                 tension: str | None = None) -> None:
+        self.machine, self.first_needle, self.tension = machine, first_needle, tension
+        self._plan: Any = None
+
+    def plan(self, chart: Chart) -> Any:
+        if self._plan is None:
+            from ..plan import build_plan
+
+            self._plan = build_plan(chart, self.machine, first_needle=self.first_needle,
+                                    tension=self.tension)
+        return self._plan
+
+
+def _json(chart: Chart, ctx: Context) -> bytes:
     return chart.to_json().encode("utf-8")
 
 
-def _txt(chart: Chart) -> bytes:
+def _txt(chart: Chart, ctx: Context) -> bytes:
     from .text import render_text
 
     return render_text(chart).encode("utf-8")
 
 
-def _png(chart: Chart) -> bytes:
+def _png(chart: Chart, ctx: Context) -> bytes:
     from .png import render_png
 
     return render_png(chart)
 
 
+def _instructions(chart: Chart, ctx: Context) -> bytes:
+    from .instructions import render_instructions
+
+    return render_instructions(ctx.plan(chart)).encode("utf-8")
+
+
+def _plan(chart: Chart, ctx: Context) -> bytes:
+    return ctx.plan(chart).to_json().encode("utf-8")
+
+
 #: format name -> (file suffix, renderer)
-FORMATS: dict[str, tuple[str, Callable[[Chart], bytes]]] = {
+FORMATS: dict[str, tuple[str, Callable[[Chart, Context], bytes]]] = {
     "json": (".chart.json", _json),
     "txt": (".chart.txt", _txt),
     "png": (".chart.png", _png),
+    "instructions": (".instructions.md", _instructions),
+    "plan": (".plan.json", _plan),
 }
 DEFAULT_FORMATS = ("json", "txt", "png")
 
@@ -55,14 +85,16 @@ def output_paths(stem: str, out_dir: str | Path, formats: Iterable[str]) -> dict
 
 def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
                   formats: Iterable[str] = DEFAULT_FORMATS,
-                  timings: dict[str, float] | None = None) -> list[Path]:
+                  timings: dict[str, float] | None = None,
+                  context: Context | None = None) -> list[Path]:
     """Render every format first, then move them into place; on any failure nothing is left."""
     formats = parse_formats(list(formats))
     out = Path(out_dir)
+    ctx = context or Context()
     rendered = {}
     for fmt in formats:
         start = time.perf_counter()
-        rendered[fmt] = FORMATS[fmt][1](chart)
+        rendered[fmt] = FORMATS[fmt][1](chart, ctx)
         if timings is not None:
             timings[fmt] = time.perf_counter() - start
     try:

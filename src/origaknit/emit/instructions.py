@@ -1,0 +1,357 @@
+"""The knitting plan for people: Markdown that reads well in a terminal too."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ..plan import YARN_WORDS, Pass, Plan
+
+SIDE = {"right": "COR", "left": "COL"}
+FLAG = "[unverified: swatch first]"
+_OP_WORDS = {
+    "cross": "crosses", "transfer": "transfers", "reform": "latch re-forms",
+    "tuck": "tuck rows", "increase": "increases", "decrease": "decreases",
+    "carry": "yarn carries", "rejoin": "cut-and-rejoins",
+}
+
+
+def render_instructions(plan: Plan) -> str:
+    return "\n".join(_Writer(plan).lines()) + "\n"
+
+
+class _Writer:
+    def __init__(self, plan: Plan) -> None:
+        self.plan = plan
+        self.index = {plan.needle(s): s for s in range(plan.chart.width)}
+
+    def flag(self, method: str | None) -> str:
+        return f" {FLAG}" if method and method in self.plan.unverified else ""
+
+    def ranges(self, needles: list[str]) -> str:
+        """Needles as ranges from the knitter's left: 'L24-L2, R1-R24'."""
+        cols = sorted({self.index[n] for n in needles}, reverse=True)
+        groups: list[list[int]] = []
+        for c in cols:
+            if groups and groups[-1][-1] == c + 1:
+                groups[-1].append(c)
+            else:
+                groups.append([c])
+        parts = []
+        for g in groups:
+            a, b = self.plan.needle(g[0]), self.plan.needle(g[-1])
+            parts.append(a if a == b else f"{a}-{b}")
+        return ", ".join(parts)
+
+    # -- header ---------------------------------------------------------------------------------
+    def lines(self) -> list[str]:
+        plan, chart, machine = self.plan, self.plan.chart, self.plan.machine
+        g = chart.gauge
+        lo, hi = plan.needle(chart.width - 1), plan.needle(0)
+        passes = plan.passes
+        main_rows = sum(1 for p in passes if p.carriage == "main")
+        ag_rows = len(passes) - main_rows
+        out = [f"# Knitting plan: {chart.source}", ""]
+        out.append(f"- **Machine:** {machine.name} (profile `{machine.key}`)")
+        out.append(f"- **Needles:** {lo} to {hi} ({chart.width} needles); chart stitch 1 is on "
+                   f"{hi}, at your right")
+        tension = plan.tension or "not recorded (give --tension with the swatch's dial setting)"
+        out.append(f"- **Gauge:** {g} per cm ({g.stitches_per_cm * 10:g} stitches x "
+                   f"{g.rows_per_cm * 10:g} rows per 10 cm); tension dial: {tension}")
+        carriage_names = [f"{main_rows} with the {machine.main.name}"] if main_rows else []
+        if ag_rows and machine.intarsia is not None:
+            carriage_names.append(f"{ag_rows} with the {machine.intarsia.name}")
+        out.append(f"- **Rows:** {len(passes)} carriage passes (RC000 to RC{len(passes):03d}): "
+                   + ", ".join(carriage_names))
+        out.extend(self._yarns())
+        if plan.balls:
+            widest = max((len(p.blocks) for p in passes), default=0)
+            out.append(f"- **Intarsia balls:** {len(plan.balls)} in all, at most {widest} in one "
+                       "row")
+        counts = self._operation_counts()
+        if counts:
+            out.append("- **By hand:** " + ", ".join(f"{n} {w}" for w, n in counts))
+        out += ["", "## Conventions", "",
+                "- The chart is drawn as seen from the front (knit side). You face the purl side, "
+                "so the chart is mirrored on the bed: chart stitch 1 (its left edge) is your "
+                "rightmost needle.",
+                "- Needles are L100..L1 and R1..R100 from your left to your right; there is no "
+                "needle 0.",
+                f"- Row n is the pass that takes the row counter from RC(n-1) to RC(n). Row 1 "
+                f"starts with the carriage on the {machine.start_side} "
+                f"({SIDE[machine.start_side]}); directions alternate.",
+                "- A cross names the loop to put back first: that loop shows on top on the knit "
+                "side.",
+                f"- {FLAG} marks a method the machine profile has not verified: knit a swatch "
+                "first."]
+        if plan.unverified:
+            out.append("- Unverified here:")
+            for m in plan.unverified:
+                if m == "intarsia_carriage":
+                    out.append(f"  - the {machine.intarsia.name} is taken to have no tuck cam and "
+                               "not to knit ribber needles, so its purls are latch re-formed and "
+                               "its tucks made by hand")
+                else:
+                    out.append(f"  - {m.replace('_', ' ')}: {machine.method(m).text}")
+        out += self._checks()
+        out += ["", "## Cast on", ""]
+        first = passes[0]
+        cast = next(op for op in first.operations if op["kind"] == "cast_on")
+        out.append(f"- Needles {self.ranges(self._span(first))} to working position (B); "
+                   f"{machine.method('cast_on').text}{self.flag(cast['method'])}.")
+        out.append(f"- Carriage on the {first.start_side} ({SIDE[first.start_side]}), row "
+                   "counter at RC000.")
+        out += ["", "## Rows", ""]
+        out += self._rows()
+        out += self._finish()
+        return out
+
+    def _span(self, p: Pass) -> list[str]:
+        lo, hi = p.in_work
+        return [self.plan.needle(s) for s in range(lo, hi + 1)]
+
+    def _yarns(self) -> list[str]:
+        plan = self.plan
+        chart = plan.chart
+        knitted = int((chart.stitches != ".").sum())
+        fusible = int((chart.yarns == "f").sum())
+        main = plan.machine.yarn("main")
+        fus = plan.machine.yarn("fusible")
+        lines = []
+        if main:
+            metres = knitted * float(main.get("metres_per_stitch", 0))
+            lines.append(f"- **Main yarn:** {main.get('name', 'main')}, about {metres:.0f} m "
+                         f"({knitted} stitches)")
+        if fusible and fus:
+            metres = fusible * float(fus.get("metres_per_stitch", 0))
+            lines.append(f"- **Fusible yarn:** {fus.get('name', 'fusible')}, about {metres:.0f} m "
+                         f"({fusible} stitches); estimates from the profile's metres per stitch")
+        return lines
+
+    def _operation_counts(self) -> list[tuple[str, int]]:
+        counts: dict[str, int] = {}
+        for p in self.plan.passes:
+            for op in p.operations:
+                kind = op["kind"]
+                if kind == "tuck" and op.get("method") != "tuck_hand":
+                    continue
+                if kind in _OP_WORDS:
+                    counts[kind] = counts.get(kind, 0) + (1 if kind not in (
+                        "transfer", "increase", "decrease") else len(op["needles"]))
+        return [(_OP_WORDS[k] if k != "tuck" else "rows of hand tucks", n)
+                for k, n in counts.items()]
+
+    def _checks(self) -> list[str]:
+        checks = self.plan.checks
+        if not checks:
+            return ["", "## Checks", "", "- No problems found."]
+        out = ["", "## Checks", ""]
+        for c in checks:
+            where = f"row {c['row']}"
+            if c["needles"]:
+                where += f", needles {'-'.join(dict.fromkeys(c['needles']))}"
+            out.append(f"- **{c['level']}** ({where}): {c['message']}")
+        return out
+
+    # -- rows -----------------------------------------------------------------------------------
+    def _carriage_name(self, p: Pass) -> str:
+        machine = self.plan.machine
+        if p.carriage == "main":
+            return machine.main.name
+        return machine.intarsia.name if machine.intarsia else "intarsia carriage"
+
+    def _rows(self) -> list[str]:
+        out: list[str] = []
+        passes = self.plan.passes
+        k = 0
+        previous: Pass | None = None
+        while k < len(passes):
+            p = passes[k]
+            change = self._changes(previous, p)
+            if self._plain(p) and not change:
+                j = k
+                while (j + 1 < len(passes) and self._plain(passes[j + 1])
+                       and not self._changes(passes[j], passes[j + 1])
+                       and self._same_layout(p, passes[j + 1])):
+                    j += 1
+                if j > k:
+                    out.append(f"### Rows {p.row}-{passes[j].row} (RC{p.row - 1:03d}-"
+                               f"RC{passes[j].row:03d}): {j - k + 1} rows alike")
+                    out.append("")
+                    name = self._carriage_name(p)
+                    out.append(f"- {name[0].upper()}{name[1:]}, starting {SIDE[p.start_side]}; "
+                               + self._yarn_text(p, group=True) + ".")
+                    for op in p.operations:
+                        text = self._op(op)
+                        if text and op["kind"] == "purl":
+                            text = text.replace(f"after row {op.get('reform_after_row')}",
+                                                "after the last of them")
+                        if text:
+                            out.append(f"- In each row: {text}")
+                    if not p.operations:
+                        out.append("- Knit every needle.")
+                    out.append("")
+                    previous = passes[j]
+                    k = j + 1
+                    continue
+            out += self._row(p, change)
+            previous = p
+            k += 1
+        return out
+
+    def _plain(self, p: Pass) -> bool:
+        """Nothing to do by hand before, in or after the row: it can join a group."""
+        return (not p.notes and not any(b.note for b in p.blocks)
+                and all(op["kind"] in ("purl", "knit_off") for op in p.operations))
+
+    def _same_layout(self, a: Pass, b: Pass) -> bool:
+        if a.carriage != b.carriage or a.yarn != b.yarn or a.in_work != b.in_work:
+            return False
+        ops = [[(op["kind"], tuple(op["needles"]), op.get("method")) for op in p.operations]
+               for p in (a, b)]
+        return ops[0] == ops[1] and sorted((x.start, x.end, x.yarn, x.ball) for x in a.blocks) \
+            == sorted((x.start, x.end, x.yarn, x.ball) for x in b.blocks)
+
+    def _changes(self, previous: Pass | None, p: Pass) -> list[str]:
+        if previous is None:
+            if p.carriage == "main":
+                return [f"Thread the {self.plan.machine.main.name} with "
+                        f"{YARN_WORDS[p.yarn or 'main']}."]
+            return []
+        out = []
+        if previous.carriage != p.carriage:
+            side = p.start_side
+            out.append(f"Change carriage: take off the {self._carriage_name(previous)} "
+                       f"(it is at the {side}, {SIDE[side]}) and set the "
+                       f"{self._carriage_name(p)} on the {side}.")
+        if p.carriage == "main" and (previous.carriage != "main" or previous.yarn != p.yarn):
+            out.append(f"The {self.plan.machine.main.name} knits this row with "
+                       f"{YARN_WORDS[p.yarn or 'main']}"
+                       + (" (change its yarn)." if previous.carriage == "main" else "."))
+        return out
+
+    def _yarn_text(self, p: Pass, group: bool = False) -> str:
+        if p.carriage == "main":
+            return YARN_WORDS[p.yarn or "main"]
+        blocks = sorted(p.blocks, key=lambda b: -b.end)  # from the knitter's left
+        where = "the carriage side each row" if group else f"the {p.start_side}"
+        return f"yarns laid from {where}, listed from your left: " + "; ".join(
+            f"{self._block_needles(b)} {YARN_WORDS[b.yarn]} (ball {b.ball})" for b in blocks)
+
+    def _block_needles(self, b: Any) -> str:
+        a, c = self.plan.needle(b.end), self.plan.needle(b.start)
+        return a if a == c else f"{a}-{c}"
+
+    def _row(self, p: Pass, change: list[str]) -> list[str]:
+        end_side = "left" if p.start_side == "right" else "right"
+        head = (f"### Row {p.row} (RC{p.row - 1:03d} to RC{p.row:03d}): "
+                f"{SIDE[p.start_side]} to {SIDE[end_side]}, {self._carriage_name(p)}")
+        out = [head, ""]
+        out += [f"- {c}" for c in change]
+        before = [op for op in p.operations if op["when"] == "before"]
+        during = [op for op in p.operations if op["when"] == "during"]
+        after = [op for op in p.operations if op["when"] == "after"]
+        for op in before:
+            text = self._op(op)
+            if text:
+                out.append(f"- Before the row: {text}")
+        if p.carriage == "intarsia":
+            out.append(f"- Lay the yarns from the {p.start_side} ({SIDE[p.start_side]} side):")
+            for b in p.blocks:
+                extra = {"new": ", new ball: leave a tail", "carry": ", carried",
+                         "cut": ", rejoined"}.get(b.note, "")
+                out.append(f"  - {self._block_needles(b)}: {YARN_WORDS[b.yarn]} "
+                           f"(ball {b.ball}{extra})")
+            for note in p.notes:
+                out.append(f"- {note[0].upper()}{note[1:]}.")
+        elif not change:
+            out.append(f"- Knit with {YARN_WORDS[p.yarn or 'main']}.")
+        for op in during:
+            text = self._op(op)
+            if text:
+                out.append(f"- In the row: {text}")
+        for op in after:
+            text = self._op(op)
+            if text:
+                out.append(f"- After the row: {text}")
+        out.append("")
+        return out
+
+    def _op(self, op: dict[str, Any]) -> str:
+        kind = op["kind"]
+        needles = op.get("needles", [])
+        flag = self.flag(op.get("method"))
+        if kind == "cross":
+            first, then = op["first"], op["then"]
+            return (f"cross {op['needles'][1]} and {op['needles'][0]}: put the loop from "
+                    f"{first['from']} back first, onto {first['to']} (it shows on top on the knit "
+                    f"side), then the loop from {then['from']} onto {then['to']}{flag}.")
+        if kind == "transfer":
+            where = "to the ribber needles opposite" if op["to"] == "ribber" else \
+                "back to the main bed"
+            return f"transfer {self.ranges(needles)} {where}."
+        if kind == "purl":
+            if op["method"] == "purl_ribber":
+                return f"{self.ranges(needles)} purl on the ribber."
+            return (f"knit {self.ranges(needles)} as jersey for now: re-formed as purl after "
+                    f"row {op['reform_after_row']}.")
+        if kind == "tuck":
+            how = ("cam T, with the tucking needles selected" if op["method"] == "tuck_cam"
+                   else "by hand (" + self.plan.machine.method("tuck_hand").text + ")")
+            return (f"{self.ranges(needles)} tuck ({how}){flag}; they knit both loops off in "
+                    f"row {op['knit_off_row']}.")
+        if kind == "knit_off":
+            return f"{self.ranges(needles)} knit off the tuck loops of row {op['tuck_row']}."
+        if kind == "reform":
+            a, b = op["rows"]
+            rows = f"row {a}" if a == b else f"rows {a}-{b}"
+            return (f"re-form {needles[0]} as purl over {rows} with a latch tool: "
+                    f"{self.plan.machine.method('purl_reform').text}{flag}.")
+        if kind in ("increase", "decrease"):
+            word = "increase" if kind == "increase" else "decrease"
+            return (f"{word} {len(needles)} at the {op['side']} edge ({self.ranges(needles)}): "
+                    f"{self.plan.machine.method(kind).text}{flag}.")
+        return ""  # cast-on, bind-off: own sections; carry, rejoin: in the row's notes
+
+    # -- finish ---------------------------------------------------------------------------------
+    def _finish(self) -> list[str]:
+        plan = self.plan
+        chart = plan.chart
+        out = ["## Finish", ""]
+        last = plan.passes[-1]
+        out.append(f"- Bind off {self.ranges(self._span(last))} after row {chart.height}: "
+                   f"{plan.machine.method('bind_off').text}.")
+        if plan.balls:
+            out.append("- Weave in the tails of every intarsia ball.")
+        fus = plan.machine.yarn("fusible")
+        heat = fus.get("heat_set") or {}
+        has_fusible = bool((chart.yarns == "f").any())
+        if has_fusible:
+            flag = "" if heat.get("verified") else f" {FLAG}"
+            out.append(f"- Heat-set the fusible yarn flat, before any seaming, so the panels set "
+                       f"planar: {heat.get('temperature_c', '?')} C for "
+                       f"{heat.get('time_s', '?')} s{flag}. Keep the crease lines away from "
+                       "the heat where you can, so they stay soft.")
+        if chart.joins:
+            out.append("- Seams (sew these edges together as the pattern's join marks pair "
+                       "them" + (", after heat-setting" if has_fusible else "") + "):")
+            for join in chart.joins:
+                out.append(f"  - {join.source}: {self._join_text(join)}")
+        return out
+
+    def _join_text(self, join: Any) -> str:
+        (s1, r1), (s2, r2) = join.start, join.end
+        w, h = self.plan.chart.width, self.plan.chart.height
+        if abs(s1 - s2) < 1e-6 and (abs(s1) < 1e-6 or abs(s1 - w) < 1e-6):
+            side = "left edge seen from the front" if abs(s1) < 1e-6 else \
+                "right edge seen from the front"
+            needle = self.plan.needle(0 if abs(s1) < 1e-6 else w - 1)
+            a, b = sorted((r1, r2))
+            return f"the {side} (needle {needle}), rows {int(a) + 1}-{max(int(a) + 1, round(b))}"
+        if abs(r1 - r2) < 1e-6 and (abs(r1) < 1e-6 or abs(r1 - h) < 1e-6):
+            edge = "cast-on edge" if abs(r1) < 1e-6 else "bind-off edge"
+            a, b = sorted((s1, s2))
+            lo, hi = int(a), max(int(a), round(b) - 1)
+            return f"the {edge}, stitches {lo + 1}-{hi + 1} ({self.plan.needle(hi)}-" \
+                   f"{self.plan.needle(lo)})"
+        return (f"from stitch {s1:.1f}, row {r1:.1f} to stitch {s2:.1f}, row {r2:.1f} (chart "
+                "coordinates from the lower-left corner)")

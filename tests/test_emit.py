@@ -122,7 +122,7 @@ def test_formats_are_checked():
 def test_a_failing_emitter_leaves_nothing(base, tmp_path, monkeypatch):
     import origaknit.emit as emit
 
-    def broken(chart):
+    def broken(chart, ctx):
         raise RuntimeError("disk on fire")
 
     monkeypatch.setitem(emit.FORMATS, "png", (".chart.png", broken))

@@ -1,0 +1,258 @@
+"""The machine plan: a faithful translation of the chart, mirrored onto the bed, with balls,
+operations and checks."""
+
+import difflib
+import json
+from importlib import resources
+
+import numpy as np
+import pytest
+import yaml
+
+import origaknit
+from origaknit.chart import Chart
+from origaknit.emit.instructions import render_instructions
+from origaknit.gauge import Gauge
+from origaknit.machine import load_machine
+from origaknit.placement import Placement, needle_index
+from origaknit.plan import PlanError, build_plan, plan_layers
+
+from conftest import GAUGE, GOLDEN, PATTERNS, square, svg_patterns
+
+
+def hand_chart(stitches, yarns=None, units=None):
+    """A chart from rows written top row first, as they are read."""
+    s = np.array([list(r) for r in stitches[::-1]], dtype="<U1")
+    y = (np.array([list(r) for r in yarns[::-1]], dtype="<U1") if yarns
+         else np.where(s == ".", ".", "a").astype("<U1"))
+    u = (np.array([list(r) for r in units[::-1]], dtype="<U1") if units
+         else np.full(s.shape, ".", dtype="<U1"))
+    return Chart("hand", Gauge(3.0, 4.0), s, y, u)
+
+
+def profile(tmp_path, **changes):
+    """A copy of the SK840 profile with some values changed (dotted keys)."""
+    text = resources.files("origaknit").joinpath("data/machines/sk840.yaml").read_text()
+    data = yaml.safe_load(text)
+    for dotted, value in changes.items():
+        node = data
+        *path, last = dotted.split("__")
+        for key in path:
+            node = node[key]
+        node[last] = value
+    path = tmp_path / "machine.yaml"
+    path.write_text(yaml.safe_dump(data))
+    load_machine.cache_clear()
+    return str(path)
+
+
+def ops(plan, kind):
+    return [(p.row, op) for p in plan.passes for op in p.operations if op["kind"] == kind]
+
+
+@pytest.mark.parametrize("machine", ["sk840", "sk840-noribber"])
+@pytest.mark.parametrize("svg", svg_patterns(), ids=lambda p: p.stem)
+def test_plan_json_reads_back_to_the_chart(svg, machine):
+    chart = origaknit.compile(svg, GAUGE)
+    doc = json.loads(build_plan(chart, machine).to_json())
+    assert doc["format"] == "origaknit.plan" and doc["version"] == 1
+    stitches, yarns = plan_layers(doc)
+    assert np.array_equal(stitches, chart.stitches)
+    assert np.array_equal(yarns, chart.yarns)
+
+
+def test_placement_mirrors_and_centres():
+    p = Placement.centred(5)
+    assert [p.needle(s) for s in range(1, 6)] == ["R2", "R1", "L1", "L2", "L3"]
+    p = Placement.centred(4, first_needle="L10")
+    assert [p.needle(s) for s in range(1, 5)] == ["L10", "L11", "L12", "L13"]
+    p = Placement.centred(3, first_needle="R1")
+    assert [p.needle(s) for s in range(1, 4)] == ["R1", "L1", "L2"]
+    assert needle_index("l7") == -7
+    with pytest.raises(origaknit.OrigaknitError):
+        Placement.centred(10, first_needle="L95")
+    with pytest.raises(origaknit.OrigaknitError):
+        needle_index("R0")
+
+
+def test_purl_column_left_of_centre_seen_from_the_front_lands_on_r_needles():
+    chart = origaknit.compile(square((20, 0, 20, 100, "V")), "2x2", fusible=False)  # 20 x 20
+    plan = build_plan(chart)
+    purls = {n for _, op in ops(plan, "purl") for n in op["needles"]}
+    assert purls == {"R6"}  # stitch 5 of 20: chart stitch 1 is R10
+    assert plan.needle(0) == "R10" and plan.needle(19) == "L10"
+
+
+def test_first_needle_moves_the_piece(tmp_path):
+    chart = origaknit.compile(square((20, 0, 20, 100, "V")), "2x2", fusible=False)
+    plan = build_plan(chart, first_needle="R40")
+    assert {n for _, op in ops(plan, "purl") for n in op["needles"]} == {"R36"}  # R40 - 4
+    with pytest.raises(PlanError, match="does not fit"):
+        build_plan(chart, first_needle="L95")
+
+
+def test_passes_alternate_from_the_profile_side_and_pick_the_carriage():
+    chart = origaknit.compile(PATTERNS / "preliminary-base.svg", GAUGE)
+    plan = build_plan(chart)
+    assert [p.direction for p in plan.passes[:3]] == ["right-to-left", "left-to-right",
+                                                      "right-to-left"]
+    for p in plan.passes:
+        yarns = set(chart.yarns[p.row - 1].tolist()) - {"."}
+        assert p.carriage == ("intarsia" if len(yarns) > 1 else "main")
+
+
+def test_ball_tracking_split_merge_and_main_rows_between():
+    chart = hand_chart(
+        stitches=["kkkkkkkkkkkk"] * 6,
+        yarns=["ffffaaaaffff",   # row 6: merge back: one a-ball goes on, the other is cut
+               "aaaaaaaaaaaa",   # row 5: main carriage
+               "ffffaaaaffff",   # row 4: after one main row, balls hang at the wrong end
+               "ffffaffaffff",   # row 3: the a block splits; an f block appears between
+               "ffffaaaaffff",   # row 2: three new balls
+               "ffffffffffff"])  # row 1: main carriage
+    plan = build_plan(chart)
+    assert [p.carriage for p in plan.passes] == ["main", "intarsia", "intarsia", "intarsia",
+                                                 "main", "intarsia"]
+    row2, row3, row4, _, row6 = [plan.passes[i] for i in (1, 2, 3, 4, 5)]
+    assert [b.note for b in row2.blocks] == ["new", "new", "new"]
+    assert len({b.ball for b in row3.blocks}) == 5
+    a_balls = [b.ball for b in row3.blocks if b.yarn == "main"]
+    assert len(a_balls) == 2 and sum(b.note == "new" for b in row3.blocks) == 2
+    finished = [n for n in row4.notes if "finished" in n]
+    assert len(finished) == 2  # the middle f ball and one of the a balls
+    # row 6 comes after one main-carriage row: its balls start at the other end of their block
+    assert any(n.startswith("ball") and ("carry" in n or "cut" in n) for n in row6.notes)
+    assert len(plan.balls) == 5
+    widest = max(len(p.blocks) for p in plan.passes)
+    text = render_instructions(plan)
+    assert f"5 in all, at most {widest} in one row" in text
+
+
+def test_every_operation_kind(tmp_path):
+    chart = hand_chart(
+        stitches=[".kkkkk.",     # row 6: decrease at the left of the front view
+                  "kkkkkkk",     # row 5
+                  "ktkkllk",     # row 4: knit off; a left twist pair
+                  "ktkkkkk",     # row 3: tuck
+                  "kkpkrrk",     # row 2: purl, a right twist pair
+                  ".kpkkk."],    # row 1: cast on 5, purl; row 2 increases both sides
+        units=[".......",
+               ".......",
+               ".2..12.",
+               ".1.....",
+               "....12.",
+               "......."])
+    plan = build_plan(chart)
+    kinds = {op["kind"] for p in plan.passes for op in p.operations}
+    assert {"cast_on", "bind_off", "increase", "decrease", "transfer", "purl", "tuck",
+            "knit_off", "cross"} <= kinds
+    (row, cross_l), = [(r, op) for r, op in ops(plan, "cross") if r == 4]
+    # left twist: the right stitch (front view) goes back first, onto the left needle
+    assert cross_l["first"] == {"from": plan.needle(5), "to": plan.needle(4)}
+    (row, cross_r), = [(r, op) for r, op in ops(plan, "cross") if r == 2]
+    assert cross_r["first"] == {"from": plan.needle(4), "to": plan.needle(5)}
+    increases = [op for r, op in ops(plan, "increase")]
+    assert {op["side"] for op in increases} == {"left", "right"}
+    decreases = ops(plan, "decrease")
+    assert [(r, op["side"], len(op["needles"])) for r, op in decreases] == [
+        (6, "right", 1), (6, "left", 1)]
+    (row, tuck), = ops(plan, "tuck")
+    assert row == 3 and tuck["knit_off_row"] == 4 and tuck["method"] == "tuck_cam"
+    transfers = ops(plan, "transfer")
+    assert [(r, op["when"], op["to"]) for r, op in transfers] == [
+        (1, "before", "ribber"), (2, "after", "main bed")]
+    stitches, _ = plan_layers(json.loads(plan.to_json()))
+    assert np.array_equal(stitches, chart.stitches)
+    # without a ribber the purls are re-formed, and intarsia rows tuck by hand
+    noribber = build_plan(chart, "sk840-noribber")
+    (row, reform), = ops(noribber, "reform")
+    assert row == 2 and reform["rows"] == [1, 2]
+    fus = hand_chart(stitches=["kkkk", "ktkk", "kkkk"], yarns=["ffff", "faff", "ffff"],
+                     units=["....", ".1..", "...."])
+    fus.units[2, 1] = "2"  # the unit's upper cell is row 3 in the chart's own order
+    (row, tuck), = ops(build_plan(fus), "tuck")
+    assert tuck["method"] == "tuck_hand"
+
+
+def test_carry_and_rejoin(tmp_path):
+    chart = hand_chart(stitches=["kkkkkkkkkkkkkkkk"] * 3,
+                       yarns=["aaaaaaaaaaaaaaaf",
+                              "ffffffffffffffff",
+                              "aaaaaaaaaaaaaaaf"])
+    plan = build_plan(chart)
+    row3 = plan.passes[2]
+    assert any("cut it there and rejoin" in n for n in row3.notes)
+    assert any(op["kind"] == "rejoin" for op in row3.operations)
+    narrow = hand_chart(stitches=["kkkkkk"] * 3,
+                        yarns=["aaaaaf", "ffffff", "aaaaaf"])
+    row3 = build_plan(narrow).passes[2]
+    assert any("carry its yarn" in n for n in row3.notes)
+    assert any(op["kind"] == "carry" for op in row3.operations)
+
+
+def levels(plan):
+    return [(c["level"], c["message"]) for c in plan.checks]
+
+
+def test_checks_cite_row_and_needle(tmp_path):
+    # three tuck rows on one needle without knitting off: 4 loops > 3
+    chart = hand_chart(stitches=["kkk", "ktk", "ktk", "ktk", "kkk"],
+                       units=["...", ".1.", ".1.", ".1.", "..."])
+    (check,) = [c for c in build_plan(chart).checks if c["level"] == "error"]
+    assert check["row"] == 2 and check["needles"] == [Placement.centred(3).needle(2)]
+    assert "4 loops" in check["message"]
+    # neighbouring tucking needles: one warning per run
+    chart = hand_chart(stitches=["kkkkk", "kttkt", "kttkt"],
+                       units=[".....", ".22.2", ".11.1"])
+    warnings = [c for c in build_plan(chart).checks if "neighbouring" in c["message"]]
+    assert len(warnings) == 1 and warnings[0]["row"] == 1
+    # a loop twisted in consecutive rows
+    chart = hand_chart(stitches=["kkkk", "kllk", "kllk"], units=["....", ".12.", ".12."])
+    assert any("rows 1 and 2" in m for _, m in levels(build_plan(chart)))
+    # a twist on a needle holding a tuck, and a twist next to a purl
+    chart = hand_chart(stitches=["kkkk", "kllk", "ktkk", "ktpk"],
+                       units=["....", ".12.", ".2..", ".1.."])
+    messages = levels(build_plan(chart))
+    assert ("error", "a twist on a needle still holding a tuck loop") not in messages
+    chart = hand_chart(stitches=["kkkk", "kllk", "ktkk"], units=["....", ".12.", ".1.."])
+    messages = levels(build_plan(chart))
+    assert any(level == "error" and "holding a tuck" in m for level, m in messages)
+    chart = hand_chart(stitches=["kkkk", "kllk", "kpkk"], units=["....", ".12.", "...."])
+    assert any("purls in the row before" in m for _, m in levels(build_plan(chart)))
+    # narrow blocks and too many balls, with limits from a profile
+    chart = hand_chart(stitches=["kkkkk"], yarns=["fafaf"])
+    machine = profile(tmp_path, limits__min_block_stitches=2, limits__max_balls_per_row=3)
+    messages = levels(build_plan(chart, machine))
+    assert sum("narrower" in m for _, m in messages) == 5
+    assert any("5 yarns laid in one row" in m for _, m in messages)
+
+
+def test_unknittable_charts_are_refused(tmp_path):
+    with pytest.raises(PlanError, match="row 1 is not one run"):
+        build_plan(hand_chart(stitches=["kk..kk"]))
+    no_intarsia = profile(tmp_path, carriages__intarsia=None)
+    with pytest.raises(PlanError, match="no intarsia carriage"):
+        build_plan(hand_chart(stitches=["kkkk"], yarns=["faaf"]), no_intarsia)
+
+
+def test_unverified_methods_are_flagged_in_the_instructions():
+    chart = origaknit.compile(PATTERNS / "horizontal-valley.svg", GAUGE)
+    text = render_instructions(build_plan(chart))
+    assert "[unverified: swatch first]" in text
+    assert "tuck cam:" in text
+
+
+@pytest.mark.parametrize("svg", svg_patterns(), ids=lambda p: p.stem)
+def test_golden_instructions(svg, update_golden):
+    chart = origaknit.compile(svg, GAUGE)
+    text = render_instructions(build_plan(chart, tension="5"))
+    golden = GOLDEN / f"{svg.stem}.instructions.md"
+    if update_golden:
+        golden.write_text(text, encoding="utf-8")
+        return
+    assert golden.exists(), f"missing {golden.name}: run pytest --update-golden"
+    expected = golden.read_text(encoding="utf-8")
+    if expected != text:
+        diff = "".join(difflib.unified_diff(expected.splitlines(True), text.splitlines(True),
+                                            golden.name, "now", n=1))
+        pytest.fail(f"{golden.name} changed (pytest --update-golden to accept):\n{diff[:4000]}")

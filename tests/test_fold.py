@@ -62,8 +62,10 @@ def test_first_crease_pattern_frame_is_used():
         ({"vertices_coords": [[0, 0], [1, "x"], [2, 2], [3, 3]]}, r"vertices_coords\[1\]"),
         ({"edges_assignment": ["B", "B", "B", "B", "Q"]}, r"edges_assignment\[4\]"),
         ({"edges_assignment": ["B"]}, "as long as"),
-        ({"vertices_coords": [[0, 0, 5], [100, 0, 0], [100, 100, 0], [0, 100, 0]]}, "z = 5"),
+        ({"vertices_coords": [[0, 0, 5], [100, 0, 0], [100, 100, 0], [0, 100, 0]]},
+         "3D and not flat"),
         ({"frame_unit": "furlong"}, "frame_unit"),
+        ({"frame_unit": ["mm"]}, "frame_unit must be a string"),
         ({"edges_vertices": [], "edges_assignment": []}, "no creases"),
         ({"vertices_coords": None}, "no vertices_coords"),
     ],
@@ -71,6 +73,21 @@ def test_first_crease_pattern_frame_is_used():
 def test_errors_name_the_field_and_index(fields, match):
     with pytest.raises(PatternError, match=match):
         parse_fold(fold(**fields))
+
+
+def test_flat_3d_sheets_are_read_in_their_plane():
+    # Origami Simulator: a flat sheet in the x-z plane, drawn with (x, z) as SVG's (x, y)
+    xz = parse_fold(fold(vertices_coords=[[0, 0, 0], [100, 0, 0], [100, 0, 100], [0, 0, 100]]))
+    assert xz.creases[-1].describe() == "edge 4 (mountain)"
+    assert sorted((c.x1, c.y1) for c in xz.creases) == sorted(
+        (c.x1, c.y1) for c in parse_fold(fold()).creases)
+    flat = parse_fold(fold(vertices_coords=[[0, 0, 3], [100, 0, 3], [100, 100, 3], [0, 100, 3]]))
+    assert len(flat.creases) == 5
+
+
+def test_fold_angle_sign_contradicting_the_letter_warns():
+    p = parse_fold(fold(edges_foldAngle=[0, 0, 0, 0, 90]))
+    assert p.creases[-1].assignment == "M" and "edge 4" in p.warnings[0]
 
 
 def test_malformed_json():

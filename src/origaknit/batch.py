@@ -150,7 +150,8 @@ def _compile_and_write(job: Job, output_dir: str) -> Result:
                                 Context(job.settings["machine"], job.settings["first-needle"],
                                         job.settings["tension"]))
     except OrigaknitError as exc:
-        result.error = str(exc) if exc.source else f"{job.source}: {exc}"
+        result.error = (str(exc) if exc.source == str(job.source)
+                        else f"{job.source}: {exc}")
         return result
     except Exception as exc:  # noqa: BLE001 - a bug must not stop the batch
         if os.environ.get("ORIGAKNIT_DEBUG"):

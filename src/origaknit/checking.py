@@ -29,7 +29,7 @@ class CheckWork:
         try:
             chart = compile_job(job)
         except OrigaknitError as exc:
-            message = str(exc) if exc.source else f"{job.source}: {exc}"
+            message = str(exc) if exc.source == str(job.source) else f"{job.source}: {exc}"
             result.error = message
             result.extra = {"status": "no longer compiles",
                             "report": f"{job.source}: no longer compiles: {message}"}

@@ -7,6 +7,7 @@ Heavy modules (numpy, shapely, svgpathtools, Pillow) are imported inside command
 from __future__ import annotations
 
 import functools
+import math
 import sys
 import time
 from collections.abc import Callable
@@ -102,6 +103,7 @@ def _jobs(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bo
     from .emit import parse_formats
     from .errors import OrigaknitError
     from .gauge import Gauge
+    from .io.colors import load_convention
     from .machine import load_machine
     from .placement import needle_index
     from .rules import load_rules
@@ -109,8 +111,8 @@ def _jobs(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bo
     try:
         for key in ("width-mm", "scale"):
             value = cli_settings[key]
-            if value is not None and not value > 0:
-                raise click.UsageError(f"--{key} must be above zero")
+            if value is not None and not (math.isfinite(value) and value > 0):
+                raise click.UsageError(f"--{key} must be a number above zero, got {value}")
         jobs = plan(patterns, cli_settings, recursive=recursive, use_project=not no_project)
         for job in jobs:
             s = job.settings
@@ -125,6 +127,7 @@ def _jobs(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bo
             if s["rules"] is not None:
                 load_rules(s["rules"])
             load_machine(s["machine"])
+            load_convention(s["convention"])
             if s["first-needle"] is not None:
                 needle_index(s["first-needle"])
     except (OrigaknitError, click.UsageError) as exc:
@@ -192,8 +195,12 @@ def compile_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], rec
 
     Example: origaknit compile patterns/preliminary-base.svg --gauge 3.2x4.1 -o out
     """
+    from pathlib import Path
+
     from .batch import CompileWork, run
 
+    if Path(output_dir).exists() and not Path(output_dir).is_dir():
+        _fail(_usage(click.UsageError(f"-o {output_dir}: is a file, not a folder")))
     planned = _jobs(patterns, cli_settings, recursive, no_project)
     progress = Progress(len(planned), not quiet)
     results = []
@@ -248,14 +255,24 @@ def _timings(result: Any) -> str:
 
 
 def _table(results: list[Any], planned: int) -> str:
-    rows = [("file", "chart", "warnings", "status")]
+    from .gauge import Gauge
+
+    rows = [("file", "stitches x rows", "cm", "purl", "tuck", "twist", "fusible", "warnings",
+             "status")]
     for r in results:
         if r.ok:
-            rows.append((str(r.job.source), f"{r.width} x {r.height}", str(len(r.warnings)), "ok"))
+            g = Gauge.parse(r.gauge)
+            n = r.counts
+            rows.append((str(r.job.source), f"{r.width} x {r.height}",
+                         f"{r.width / g.stitches_per_cm:.1f} x {r.height / g.rows_per_cm:.1f}",
+                         str(n["p"]), str(n["t"]), str(n["l"] + n["r"]), str(n["fusible"]),
+                         str(len(r.warnings)), "ok"))
         else:
-            rows.append((str(r.job.source), "-", "-", "failed"))
-    widths = [max(len(row[i]) for row in rows) for i in range(3)]
-    lines = [f"{a:<{widths[0]}}  {b:<{widths[1]}}  {c:<{widths[2]}}  {d}" for a, b, c, d in rows]
+            rows.append((str(r.job.source), "-", "-", "-", "-", "-", "-", "-", "failed"))
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    right = {3, 4, 5, 6, 7}
+    lines = ["  ".join(cell.rjust(widths[i]) if i in right else cell.ljust(widths[i])
+                       for i, cell in enumerate(row)).rstrip() for row in rows]
     ok = sum(1 for r in results if r.ok)
     failed = len(results) - ok
     skipped = planned - len(results)

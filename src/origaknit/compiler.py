@@ -84,6 +84,10 @@ def compile(  # noqa: A001 - the library's verb; shadowing the builtin is delibe
     )
 
 
+#: No knitted piece is 100 m across: a sheet that size has its units wrong.
+MAX_SHEET_MM = 100_000.0
+
+
 class _Clock:
     """Stage timings for ``-v``; costs nothing when nobody asked."""
 
@@ -112,6 +116,10 @@ def _sized(pattern: CreasePattern, width_mm: float | None,
         )
     if scale is not None:
         pattern = pattern.scaled(scale)
+    xmin, ymin, xmax, ymax = pattern.bounds()
+    if not (xmax - xmin < MAX_SHEET_MM and ymax - ymin < MAX_SHEET_MM) and width_mm is None:
+        raise FitError(f"the pattern is {(xmax - xmin) / 1000:.3g} x {(ymax - ymin) / 1000:.3g} m: "
+                       "check the file's units, or size it with --width-mm")
     sheet = find_sheet(pattern)
     if width_mm is not None:
         pattern = pattern.scaled(width_mm / sheet.width_mm)

@@ -58,13 +58,20 @@ class Gauge:
         stitches, rows, length, unit = match.groups()
         s, r = float(stitches), float(rows)
         if unit is None:
-            if s > MAX_BARE_PER_CM or r > MAX_BARE_PER_CM:
+            if s > MAX_BARE_PER_CM and r > MAX_BARE_PER_CM:
                 raise UsageError(
                     f"gauge {text!r} is more than {MAX_BARE_PER_CM:g} per cm; if you counted "
                     f"over 10 cm, write {stitches}x{rows}/10cm"
                 )
+            if s > MAX_BARE_PER_CM or r > MAX_BARE_PER_CM:
+                raise UsageError(
+                    f"gauge {text!r}: more than {MAX_BARE_PER_CM:g} per cm is not a knitting "
+                    "gauge; give both counts per cm (3.2x4.1) or both per 10 cm (32x41/10cm)"
+                )
         else:
             span_cm = (float(length) if length else 1.0) * _PER_CM[unit]
+            if span_cm <= 0:
+                raise UsageError(f"gauge {text!r}: the length counted over must be above zero")
             s, r = s / span_cm, r / span_cm
         if s <= 0 or r <= 0:
             raise UsageError(f"gauge {text!r}: stitches and rows must both be above zero")

@@ -78,6 +78,13 @@ class CreasePattern:
                 else [f"crease {i + 1}" for i in range(len(segs))])
         if not (len(segs) == len(assigns) == len(srcs)):
             raise ValueError("segments, assignments and sources must have the same length")
+        assigns = [str(a).upper() for a in assigns]
+        bad = sorted({a for a in assigns if a not in ASSIGNMENTS})
+        if bad:
+            raise ValueError(f"unknown assignment(s) {', '.join(bad)}; use {' '.join(ASSIGNMENTS)}")
+        for s in segs:
+            if len(s) != 4 or not all(np.isfinite(s)):
+                raise ValueError(f"a segment must be 4 finite numbers (x1, y1, x2, y2), got {s}")
         creases = tuple(
             Crease(s[0], s[1], s[2], s[3], a, src)
             for s, a, src in zip(segs, assigns, srcs, strict=True)

@@ -15,6 +15,8 @@ from .errors import PatternError
 from .model import Crease, CreasePattern
 
 OUTLINE_ASSIGNMENTS = ("B", "J", "C")
+#: Outline ends closer than this (relative to the pattern's size) are joined.
+SNAP_TOLERANCE = 1e-5
 
 
 @dataclass(frozen=True)
@@ -40,12 +42,23 @@ def find_sheet(pattern: CreasePattern) -> Sheet:
     warnings: list[str] = []
     region = None
     if outline:
+        xmin, ymin, xmax, ymax = pattern.bounds()
+        snap = SNAP_TOLERANCE * max(xmax - xmin, ymax - ymin)
         lines = unary_union([LineString([(c.x1, c.y1), (c.x2, c.y2)]) for c in outline])
+        # close hairline gaps (ends that miss each other by a rounding error)
+        lines = unary_union(shapely.snap(lines, lines, snap))
         faces = list(polygonize(lines))
         if faces:
-            region = unary_union(faces)
-            if region.is_empty or region.area <= 0:
+            # even-odd: a closed border inside the sheet bounds a hole, not more sheet
+            region = None
+            for face in faces:
+                shell = shapely.Polygon(face.exterior)
+                region = shell if region is None else region.symmetric_difference(shell)
+            if region is None or region.is_empty or region.area <= 0:
                 region = None
+            elif any(len(p.interiors) for p in getattr(region, "geoms", [region])):
+                warnings.append("the outline has a hole (a closed border inside the sheet): "
+                                "its rows need split knitting")
         if region is None and any(c.assignment == "B" for c in outline):
             warnings.append(
                 "the border (B) edges do not close into an outline; knitting the bounding box "

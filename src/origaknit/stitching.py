@@ -44,6 +44,29 @@ def classify(xy: np.ndarray, tolerance_deg: float) -> np.ndarray:
     return out
 
 
+def clip_to_frame(xy: np.ndarray, width: float, height: float) -> tuple[np.ndarray, np.ndarray]:
+    """Clip segments to [0, width] x [0, height] (Liang-Barsky, vectorized).
+
+    Returns the clipped segments and which ones keep any length inside the frame.
+    """
+    tol = 1e-6 * max(width, height)
+    x1, y1, x2, y2 = (xy[:, k].copy() for k in range(4))
+    dx, dy = x2 - x1, y2 - y1
+    t0, t1 = np.zeros(len(xy)), np.ones(len(xy))
+    keep = np.ones(len(xy), dtype=bool)
+    for p, q in ((-dx, x1 + tol), (dx, width + tol - x1), (-dy, y1 + tol),
+                 (dy, height + tol - y1)):
+        parallel = np.abs(p) < 1e-15
+        keep &= ~(parallel & (q < 0))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = np.where(parallel, 0.0, q / np.where(parallel, 1.0, p))
+        t0 = np.where(~parallel & (p < 0), np.maximum(t0, r), t0)
+        t1 = np.where(~parallel & (p > 0), np.minimum(t1, r), t1)
+    keep &= t0 < t1
+    out = np.stack([x1 + t0 * dx, y1 + t0 * dy, x1 + t1 * dx, y1 + t1 * dy], axis=1)
+    return np.where(keep[:, None], out, xy), keep
+
+
 def _expand(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """For ranges lo..hi (inclusive) per owner: flat (owner position, offset from lo)."""
     counts = np.maximum(hi - lo + 1, 0)
@@ -83,6 +106,17 @@ def stitch_layers(pattern: CreasePattern, sheet: Sheet, grid: Grid, rules: Rules
         warnings.append(f"{len(unassigned)} unassigned (U) crease(s) make no stitch: {names}")
 
     fold_ids = np.flatnonzero((letters == "M") | (letters == "V"))
+    # Creases are clipped to the sheet's frame; a crease wholly outside it (a key drawn beside
+    # the pattern, say) makes no stitch rather than being pressed onto the edge.
+    clipped, kept = clip_to_frame(xy[fold_ids], sheet.width_mm, sheet.height_mm)
+    outside = [pattern.creases[i].describe() for i in fold_ids[~kept].tolist()]
+    if outside:
+        names = ", ".join(outside[:5]) + (" ..." if len(outside) > 5 else "")
+        warnings.append(f"{len(outside)} crease(s) lie outside the sheet and make no stitch: "
+                        f"{names}")
+    xy = xy.copy()
+    xy[fold_ids] = clipped
+    fold_ids = fold_ids[kept]
     orientation = classify(xy[fold_ids], rules.straight_tolerance_deg) if len(fold_ids) else \
         np.zeros(0, "<U10")
     wanted = np.array(
@@ -255,6 +289,11 @@ def _resolve(claims: _Claims, grid: Grid, sheet: Sheet, fusible: bool,
     counts = np.zeros((H, W), np.int64)
     for code in (C.LEFT_TWIST, C.RIGHT_TWIST):
         r, c, i = claims.get(code)
+        # the same pair claimed by two creases (near-duplicate lines) is one pair, not a
+        # crossing: keep one claim per cell and kind
+        if len(r):
+            _, unique = np.unique(r * (W + 1) + c, return_index=True)
+            r, c, i = r[unique], c[unique], i[unique]
         pairs.append((code, r, c))
         np.add.at(counts, (r, c), 1)
         np.add.at(counts, (r, c + 1), 1)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 import tempfile
 import time
 from collections.abc import Callable, Iterable
@@ -97,26 +98,73 @@ def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
         rendered[fmt] = FORMATS[fmt][1](chart, ctx)
         if timings is not None:
             timings[fmt] = time.perf_counter() - start
+    if out.exists() and not out.is_dir():
+        raise OrigaknitError("the output folder is a file; choose another -o", source=str(out))
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OrigaknitError(f"cannot create output folder: {exc.strerror}",
                              source=str(out)) from None
-    temps: list[tuple[str, Path]] = []
+    targets = output_paths(stem, out, formats)
+    for target in targets.values():
+        if target.is_dir():
+            raise OrigaknitError("is a folder, not a file: nothing was written",
+                                 source=str(target))
+    _replace_all({targets[f]: rendered[f] for f in formats}, out)
+    return [targets[f] for f in formats]
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _temp_file(folder: Path, name: str, data: bytes) -> Path:
+    """Write ``data`` to a new temporary file beside its target, with the usual permissions."""
+    fd, temp = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=folder)
     try:
-        for fmt, data in rendered.items():
-            fd, name = tempfile.mkstemp(prefix=f".{stem}.", suffix=".tmp", dir=out)
-            temps.append((fmt, Path(name)))
-            with os.fdopen(fd, "wb") as handle:
-                handle.write(data)
-        targets = output_paths(stem, out, formats)
-        for fmt, temp in temps:
-            os.replace(temp, targets[fmt])
-        return [targets[f] for f in formats]
+        os.fchmod(fd, 0o666 & ~_umask())
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+    except BaseException:
+        Path(temp).unlink(missing_ok=True)
+        raise
+    return Path(temp)
+
+
+def _replace_all(files: dict[Path, bytes], folder: Path) -> None:
+    """Put every file in place or none: earlier versions are restored if a rename fails."""
+    temps: dict[Path, Path] = {}
+    backups: dict[Path, Path] = {}
+    done: list[Path] = []
+    try:
+        for target, data in files.items():
+            temps[target] = _temp_file(folder, target.name, data)
+        for target in files:
+            if target.exists():
+                backup = Path(tempfile.mktemp(prefix=f".{target.name}.", suffix=".bak",
+                                              dir=folder))
+                try:
+                    os.link(target, backup)
+                except OSError:  # no hard links here: a copy does as well
+                    shutil.copy2(target, backup)
+                backups[target] = backup
+        for target, temp in temps.items():
+            os.replace(temp, target)
+            done.append(target)
     except OSError as exc:
-        for _, temp in temps:
+        for target in done:
+            if target in backups:
+                os.replace(backups.pop(target), target)
+            else:
+                target.unlink(missing_ok=True)
+        for temp in temps.values():
             temp.unlink(missing_ok=True)
-        raise OrigaknitError(f"cannot write outputs: {exc.strerror}", source=str(out)) from None
+        raise OrigaknitError(f"cannot write outputs: {exc.strerror}", source=str(folder)) from None
+    finally:
+        for backup in backups.values():
+            backup.unlink(missing_ok=True)
 
 
 def write_bytes(path: str | Path, data: bytes) -> Path:
@@ -124,13 +172,11 @@ def write_bytes(path: str | Path, data: bytes) -> Path:
     target = Path(path)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
-        fd, name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+        temp = _temp_file(target.parent, target.name, data)
         try:
-            with os.fdopen(fd, "wb") as handle:
-                handle.write(data)
-            os.replace(name, target)
+            os.replace(temp, target)
         except BaseException:
-            Path(name).unlink(missing_ok=True)
+            temp.unlink(missing_ok=True)
             raise
     except OSError as exc:
         raise OrigaknitError(f"cannot write: {exc.strerror}", source=str(target)) from None

@@ -61,6 +61,8 @@ def parse_fold(data: bytes, *, name: str = "pattern.fold") -> CreasePattern:
         if values is not None and (not isinstance(values, list) or len(values) != len(edges)):
             raise PatternError(f"{field} must be a list as long as edges_vertices ({len(edges)})")
     unit = frame.get("frame_unit", doc.get("frame_unit"))
+    if unit is not None and not isinstance(unit, str):
+        raise PatternError(f"frame_unit must be a string such as \"mm\", got {unit!r}")
     physical = unit in MM_PER_FOLD_UNIT
     if unit is not None and unit != "unit" and not physical:
         raise PatternError(
@@ -68,6 +70,7 @@ def parse_fold(data: bytes, *, name: str = "pattern.fold") -> CreasePattern:
         )
     factor = MM_PER_FOLD_UNIT.get(unit, 1.0) if physical else 1.0
     creases: list[Crease] = []
+    sign_warnings: list[int] = []
     for index, edge in enumerate(edges):
         if (not isinstance(edge, list) or len(edge) != 2
                 or not all(isinstance(v, int) and not isinstance(v, bool) for v in edge)):
@@ -80,6 +83,8 @@ def parse_fold(data: bytes, *, name: str = "pattern.fold") -> CreasePattern:
                 )
         angle = _angle(angles, index)
         letter = _assignment(assignments, angle, index)
+        if angle is not None and ((letter == "M" and angle > 0) or (letter == "V" and angle < 0)):
+            sign_warnings.append(index)
         (x1, y1), (x2, y2) = points[a], points[b]
         if x1 == x2 and y1 == y2:
             continue
@@ -95,11 +100,23 @@ def parse_fold(data: bytes, *, name: str = "pattern.fold") -> CreasePattern:
                c.fold_angle)
         for c in creases
     )
-    return CreasePattern(flipped, name=name, physical=physical)
+    warnings = ()
+    if sign_warnings:
+        listed = ", ".join(f"edge {i}" for i in sign_warnings[:5])
+        more = " ..." if len(sign_warnings) > 5 else ""
+        warnings = (f"{len(sign_warnings)} edge(s) have a fold angle whose sign contradicts "
+                    f"their assignment (FOLD: + valley, - mountain): {listed}{more}; the "
+                    "assignment letter is used",)
+    return CreasePattern(flipped, name=name, physical=physical, warnings=warnings)
 
 
 def _read_coords(coords: list[Any]) -> list[tuple[float, float]]:
-    points: list[tuple[float, float]] = []
+    """2D points; 3D coordinates are accepted when they lie flat in an axis plane.
+
+    Origami Simulator writes a flat sheet in the x-z plane (y = 0) and draws (x, z) as SVG's
+    (x, y), so that is how such a file is read.
+    """
+    points3: list[tuple[float, ...]] = []
     for index, vertex in enumerate(coords):
         numbers = isinstance(vertex, list) and all(
             isinstance(v, (int, float)) and not isinstance(v, bool) for v in vertex)
@@ -107,13 +124,21 @@ def _read_coords(coords: list[Any]) -> list[tuple[float, float]]:
             raise PatternError(f"vertices_coords[{index}] must be 2 or 3 numbers, got {vertex!r}")
         if not all(math.isfinite(v) for v in vertex):
             raise PatternError(f"vertices_coords[{index}] is not finite: {vertex!r}")
-        if len(vertex) == 3 and vertex[2] != 0:
-            raise PatternError(
-                f"vertices_coords[{index}] has z = {vertex[2]}: this frame is not a flat crease "
-                "pattern"
-            )
-        points.append((float(vertex[0]), float(vertex[1])))
-    return points
+        points3.append(tuple(float(v) for v in vertex))
+    if not any(len(p) == 3 for p in points3):
+        return [(p[0], p[1]) for p in points3]
+    full = [p if len(p) == 3 else (p[0], p[1], 0.0) for p in points3]
+    spans = [max(p[k] for p in full) - min(p[k] for p in full) for k in range(3)]
+    tol = 1e-9 * max(max(spans), 1e-12)
+    if spans[2] <= tol:
+        return [(p[0], p[1]) for p in full]
+    if spans[1] <= tol:  # Origami Simulator's flat sheet in the x-z plane
+        return [(p[0], p[2]) for p in full]
+    if spans[0] <= tol:
+        return [(p[1], p[2]) for p in full]
+    raise PatternError(
+        "vertices_coords are 3D and not flat (this frame is a folded state, not a crease "
+        "pattern); export the crease pattern")
 
 
 def _angle(angles: list[Any] | None, index: int) -> float | None:

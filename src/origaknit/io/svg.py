@@ -41,7 +41,7 @@ _SKIP = {
 }
 _SHAPES = {"line", "polyline", "polygon", "rect", "path"}
 #: Inherited CSS properties the reader cares about.
-_INHERITED = ("stroke", "stroke-opacity", "visibility", "data-assignment")
+_INHERITED = ("stroke", "stroke-opacity", "visibility", "data-assignment", "color")
 #: Curves are flattened until no chord strays more than this from the curve (mm).
 CURVE_TOLERANCE_MM = 0.1
 
@@ -159,8 +159,11 @@ class _Rule:
 _SIMPLE_SELECTOR = re.compile(r"^([a-zA-Z][\w-]*|\*)?((?:[.#][\w-]+)*)$")
 
 
-def parse_stylesheet(text: str) -> list[_Rule]:
-    """Simple ``<style>`` rules: tag, ``.class``, ``#id`` and their compounds; others ignored."""
+def parse_stylesheet(text: str, ignored: list[str] | None = None) -> list[_Rule]:
+    """Simple ``<style>`` rules: tag, ``.class``, ``#id`` and their compounds.
+
+    Other selectors (descendant, child, attribute, pseudo-class) are listed in ``ignored``.
+    """
     text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
     text = text.replace("<![CDATA[", "").replace("]]>", "")
     rules: list[_Rule] = []
@@ -169,7 +172,11 @@ def parse_stylesheet(text: str) -> list[_Rule]:
         for selector in match.group(1).split(","):
             sel = selector.strip()
             found = _SIMPLE_SELECTOR.match(sel)
-            if not sel or not found:
+            if not sel or sel.startswith("@"):
+                continue
+            if not found:
+                if ignored is not None:
+                    ignored.append(sel)
                 continue
             tag = found.group(1) if found.group(1) not in (None, "*") else None
             parts = re.findall(r"([.#])([\w-]+)", found.group(2))
@@ -191,12 +198,13 @@ class _Context:
     warnings: list[str]
     counters: dict[str, int]
     use_depth: int = 0
+    root: Element | None = None
 
 
 def _element_style(elem: Element, rules: list[_Rule]) -> dict[str, str]:
     """Presentation attributes < stylesheet rules < ``style=""``, as CSS cascades them."""
     style: dict[str, str] = {}
-    for key in ("stroke", "stroke-opacity", "visibility", "display"):
+    for key in ("stroke", "stroke-opacity", "visibility", "display", "color"):
         value = _attr(elem, key)
         if value is not None:
             style[key] = value.strip()
@@ -204,6 +212,8 @@ def _element_style(elem: Element, rules: list[_Rule]) -> dict[str, str]:
         if rule.matches(elem):
             style.update(rule.decls)
     style.update(_parse_style_attr(elem.get("style")))
+    for key in [k for k, v in style.items() if v.lower() == "inherit"]:
+        del style[key]  # the parent's value shows through
     assignment = _attr(elem, "data-assignment")
     if assignment is not None:
         style["data-assignment"] = assignment.strip()
@@ -290,6 +300,12 @@ def _walk(elem: Element, matrix: Affine, inherited: dict[str, str], ctx: _Contex
     if tag in _SHAPES:
         _shape(elem, tag, matrix, style, ctx)
         return
+    if tag in ("circle", "ellipse"):
+        if style.get("stroke") not in (None, "none"):
+            ctx.warnings.append(f"{_name(elem, ctx)}: a {tag} is not a straight crease; ignored")
+        return
+    if tag == "svg" and elem is not ctx.root:
+        matrix = matrix @ _viewport(elem)
     child_style = {k: v for k, v in style.items() if k in _INHERITED}
     for child in elem:
         _walk(child, matrix, child_style, ctx)
@@ -323,6 +339,8 @@ def _shape(elem: Element, tag: str, matrix: Affine, style: dict[str, str], ctx: 
                 f"{name}: data-assignment {assignment!r} is not one of {' '.join(ASSIGNMENTS)}"
             )
     stroke_text = style.get("stroke")
+    if stroke_text is not None and stroke_text.lower() == "currentcolor":
+        stroke_text = style.get("color", "black")
     if assignment is None:
         if stroke_text is None:
             return  # SVG's default stroke is none: not a drawn line
@@ -362,12 +380,41 @@ def _shape(elem: Element, tag: str, matrix: Affine, style: dict[str, str], ctx: 
             ctx.creases.append(Crease(x1, y1, x2, y2, assignment, source, fold_angle))
 
 
-def _root_matrix(root: Element) -> Affine:
+def _viewport(elem: Element) -> Affine:
+    """A nested <svg>: its x, y, width, height and viewBox, in its parent's user units."""
+    def number(name: str, default: float) -> float:
+        text = elem.get(name)
+        if text is None or text.strip().endswith("%"):
+            return default
+        try:
+            return float(_NUMBERS.findall(text)[0])
+        except (IndexError, ValueError):
+            raise PatternError(f"nested <svg>: cannot read {name}={text!r}") from None
+
+    x, y = number("x", 0.0), number("y", 0.0)
+    matrix = _translate(x, y)
+    viewbox = _numbers(elem.get("viewBox"))
+    if len(viewbox) == 4 and viewbox[2] > 0 and viewbox[3] > 0:
+        vx, vy, vw, vh = viewbox
+        sx, sy = number("width", vw) / vw, number("height", vh) / vh
+        if "none" not in (elem.get("preserveAspectRatio") or ""):
+            sx = sy = min(sx, sy)
+        matrix = matrix @ np.diag([sx, sy, 1.0]) @ _translate(-vx, -vy)
+    return matrix
+
+
+def _root_matrix(root: Element, warnings: list[str]) -> Affine:
     """User units -> mm, from width/height and viewBox (preserveAspectRatio honoured)."""
     width = parse_length_mm(root.get("width"))
     height = parse_length_mm(root.get("height"))
+    for label, value in (("width", width), ("height", height)):
+        if value is not None and value <= 0:
+            raise PatternError(f"the SVG's {label} is {root.get(label)!r}: it must be above zero")
     viewbox = _numbers(root.get("viewBox"))
     px = MM_PER_UNIT["px"]
+    if width is None and height is None:
+        warnings.append("the SVG gives no physical width or height (or only percentages): "
+                        "read at 96 px per inch; size it with --width-mm if that is wrong")
     if len(viewbox) != 4 or viewbox[2] <= 0 or viewbox[3] <= 0:
         return np.diag([px, px, 1.0])
     vx, vy, vw, vh = viewbox
@@ -399,9 +446,14 @@ def parse_svg(data: bytes, *, name: str = "pattern.svg",
         "".join(el.itertext()) for el in root.iter() if _local(el.tag) == "style"
     )
     ids = {el.get("id"): el for el in root.iter() if el.get("id")}
-    ctx = _Context(load_convention(convention), parse_stylesheet(style_text), ids,
-                   [], {}, [], {})
-    _walk(root, _root_matrix(root), {}, ctx)
+    ignored: list[str] = []
+    ctx = _Context(load_convention(convention), parse_stylesheet(style_text, ignored), ids,
+                   [], {}, [], {}, root=root)
+    if ignored:
+        ctx.warnings.append("style rules with selectors origaknit does not read were ignored: "
+                            + ", ".join(dict.fromkeys(ignored)))
+    matrix = _root_matrix(root, ctx.warnings)
+    _walk(root, matrix, {}, ctx)
     if ctx.unknown:
         listed = "; ".join(
             f"{color} ({', '.join(names[:3])}{' ...' if len(names) > 3 else ''})"

@@ -144,3 +144,22 @@ def test_module_entry_point_runs():
     out = subprocess.run([sys.executable, "-m", "origaknit", "--version"], capture_output=True,
                          text=True)
     assert out.returncode == 0 and "origaknit" in out.stdout
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--width-mm", "inf"], "--width-mm must be a number above zero"),
+    (["--convention", "nope"], "unknown convention"),
+    (["--machine", "nope"], "unknown machine"),
+    (["--first-needle", "R0"], "needle"),
+])
+def test_bad_options_are_usage_errors_once(tmp_path, args, message):
+    result = run("compile", BASE, BASE.replace("preliminary-base", "slash-valley"), "-g",
+                 "3.2x4.1", "-o", str(tmp_path), *args)
+    assert result.exit_code == 2
+    assert result.output.count("\n") == 1 and message in result.output
+
+
+def test_output_folder_that_is_a_file(tmp_path):
+    afile = write(tmp_path, "afile", "x")
+    result = run("compile", BASE, "-g", "3.2x4.1", "-o", str(afile))
+    assert result.exit_code == 2 and "is a file" in result.output

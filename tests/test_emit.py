@@ -129,3 +129,40 @@ def test_a_failing_emitter_leaves_nothing(base, tmp_path, monkeypatch):
     with pytest.raises(RuntimeError):
         write_outputs(base, tmp_path, "base", ["json", "png"])
     assert list(tmp_path.iterdir()) == []
+
+
+def test_outputs_are_all_replaced_or_none(base, tmp_path):
+    first = write_outputs(base, tmp_path, "base", ["json", "txt"])
+    before = {p.name: p.read_bytes() for p in first}
+    (tmp_path / "base.chart.png").mkdir()  # a folder where the PNG should go
+    other = origaknit.compile(PATTERNS / "slash-valley.svg", GAUGE)
+    with pytest.raises(OrigaknitError, match="is a folder"):
+        write_outputs(other, tmp_path, "base", ["json", "txt", "png"])
+    assert {p.name: p.read_bytes() for p in first} == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "base.chart.json", "base.chart.png", "base.chart.txt"]
+
+
+def test_outputs_have_ordinary_permissions(base, tmp_path):
+    import os
+
+    mask = os.umask(0o022)
+    try:
+        path = write_outputs(base, tmp_path, "base", ["json"])[0]
+    finally:
+        os.umask(mask)
+    assert path.stat().st_mode & 0o777 == 0o644
+
+
+def test_png_bytes_are_identical_across_processes(tmp_path):
+    import hashlib
+    import subprocess
+    import sys
+
+    code = ("import hashlib, origaknit; from origaknit.emit.png import render_png; "
+            f"c = origaknit.compile({str(PATTERNS / 'preliminary-base.svg')!r}, '3.2x4.1'); "
+            "print(hashlib.sha256(render_png(c)).hexdigest())")
+    runs = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                           check=True).stdout.strip() for _ in range(2)}
+    chart = origaknit.compile(PATTERNS / "preliminary-base.svg", GAUGE)
+    assert runs == {hashlib.sha256(render_png(chart)).hexdigest()}

@@ -55,3 +55,11 @@ def test_per_cm_and_per_10cm_agree(s, r):
     b = Gauge.parse(f"{s * 10:.1f}x{r * 10:.1f}/10cm")
     assert a.stitches_per_cm == pytest.approx(b.stitches_per_cm, abs=1e-3)
     assert a.rows_per_cm == pytest.approx(b.rows_per_cm, abs=1e-3)
+
+
+def test_zero_length_and_mixed_scales_are_usage_errors():
+    with pytest.raises(UsageError, match="above zero"):
+        Gauge.parse("3.2x4.1/0cm")
+    with pytest.raises(UsageError, match="both counts per cm") as info:
+        Gauge.parse("13.3x4")
+    assert "13.3x4/10cm" not in str(info.value)

@@ -15,10 +15,12 @@ from invariants import check_invariants
 SAMPLES = [p for p in svg_patterns()]
 
 
-def test_every_sample_has_a_fold_twin_and_a_golden():
+def test_every_sample_has_a_fold_twin_and_goldens():
     assert len(SAMPLES) == 9
     for svg in SAMPLES:
         assert fold_twin(svg).exists(), svg.name
+        for suffix in (".chart.json", ".chart.txt", ".instructions.md"):
+            assert (GOLDEN / f"{svg.stem}{suffix}").exists(), f"{svg.stem}{suffix}"
 
 
 @pytest.mark.parametrize("svg", SAMPLES, ids=lambda p: p.stem)

@@ -187,3 +187,84 @@ def test_explain_names_the_crease():
 def test_short_crease_warns_that_it_makes_no_stitch():
     c = chart_of((41, 52, 43, 52, "M"))
     assert any("make no stitch" in w for w in c.warnings)
+
+
+def test_creases_outside_the_sheet_make_no_stitch_and_warn():
+    c = chart_of((0, 120, 100, 120, "M"), (130, 0, 130, 100, "V"), (-50, 50, -10, 50, "M"))
+    assert np.all(c.stitches == "k")
+    assert any("3 crease(s) lie outside the sheet" in w for w in c.warnings)
+
+
+def test_a_crease_running_past_the_edge_is_clipped_to_the_sheet():
+    c = chart_of((-40, 55, 140, 55, "M"))
+    assert row(c, 5) == "p" * 10 and np.count_nonzero(c.stitches == "p") == 10
+
+
+def test_a_near_duplicate_diagonal_still_twists():
+    one = chart_of((0, 0, 100, 100, "M"), gauge="2x2")
+    two = chart_of((0, 0, 100, 100, "M"), (0, 0.001, 100, 100.001, "M"), gauge="2x2")
+    skew = chart_of((0, 0, 100, 100, "M"), (0, 0, 100, 100.0005, "M"), gauge="2x2")
+    assert np.count_nonzero(one.stitches == "r") == 20  # 10 pairs, every second row
+    assert np.array_equal(two.stitches, one.stitches)
+    assert np.array_equal(skew.stitches, one.stitches)
+
+
+def test_mountain_and_valley_on_one_line_warn():
+    c = chart_of((0, 55, 100, 55, "M"), (20, 55, 60, 55, "V"))
+    assert any("lie on the same line" in w for w in c.warnings)
+
+
+def test_a_hole_in_the_outline_stays_unknitted():
+    hole = [(30, 30, 70, 30, "B"), (70, 30, 70, 70, "B"), (70, 70, 30, 70, "B"),
+            (30, 70, 30, 30, "B")]
+    c = chart_of(*hole, (0, 52, 100, 52, "V"))
+    assert np.all(c.stitches[3:7, 3:7] == ".") and np.all(c.yarns[3:7, 3:7] == ".")
+    assert row(c, 4) == "ttt....ttt"
+    assert any("hole" in w for w in c.warnings)
+
+
+def test_a_hairline_gap_in_the_border_still_closes_the_outline():
+    from origaknit.model import CreasePattern
+
+    tri = CreasePattern.from_segments([(0, 0, 100, 0), (100, 0.0005, 0, 100), (0, 100, 0, 0)],
+                                      ["B", "B", "B"])
+    c = origaknit.compile(tri, G)
+    assert np.count_nonzero(c.stitches == ".") > 30 and not c.warnings
+
+
+@pytest.mark.parametrize("degrees, expected", [(22.4, "horizontal"), (22.6, "slash"),
+                                               (67.4, "slash"), (67.6, "vertical"),
+                                               (112.6, "backslash"), (157.6, "horizontal")])
+def test_orientation_threshold(degrees, expected):
+    from origaknit.stitching import classify
+
+    t = np.radians(degrees)
+    assert classify(np.array([[0.0, 0.0, np.cos(t), np.sin(t)]]), 22.5)[0] == expected
+
+
+def test_twist_pairs_touching_a_straight_crease_stay_knit_and_soft():
+    c = chart_of((0, 0, 100, 100, "M"), (55, 0, 55, 100, "V"), gauge="2x2")
+    purl_col = 11
+    assert "".join(c.stitches[:, purl_col]) == "p" * 20
+    # at row 11 (index 10) the chain's pair would take stitches 11-12, over the purl: dropped
+    assert c.stitches[10, 10] == "k" and c.yarns[10, 10] == "a"
+    assert c.crease_index[10, 10] >= 0
+    assert c.stitches[8, 8] == "r" and c.stitches[12, 12] == "r"  # the chain goes on around it
+
+
+def test_a_crease_that_loses_every_stitch_warns():
+    from origaknit.model import CreasePattern
+
+    strip = CreasePattern.from_segments(
+        [(0, 0, 100, 0), (100, 0, 100, 3), (100, 3, 0, 3), (0, 3, 0, 0), (50, 0, 50, 3)],
+        ["B", "B", "B", "B", "M"])
+    c = origaknit.compile(strip, "3x3")  # one row: no room for a 2-row tuck
+    assert c.height == 1 and any("lost every stitch" in w for w in c.warnings)
+
+
+def test_pattern_builder_refuses_unknown_assignments():
+    from origaknit.model import CreasePattern
+
+    with pytest.raises(ValueError, match="X"):
+        CreasePattern.from_segments([(0, 0, 1, 1)], ["X"])
+    assert CreasePattern.from_segments([(0, 0, 1, 1)], ["m"]).creases[0].assignment == "M"

@@ -157,3 +157,39 @@ def test_length_units():
     assert parse_length_mm("100%") is None
     with pytest.raises(PatternError):
         parse_length_mm("3 furlongs")
+
+
+def test_nested_svg_viewport_scales_its_content():
+    body = ('<svg x="50" y="50" width="100" height="100" viewBox="0 0 10 10">'
+            '<line x1="0" y1="0" x2="10" y2="0" stroke="red"/></svg>')
+    p = parse_svg(svg(body, 'width="200mm" height="200mm" viewBox="0 0 200 200"'))
+    assert p.creases[0].length == pytest.approx(100.0)
+
+
+def test_unread_selectors_are_reported():
+    body = ('<style>g#m > line { stroke: red } .v { stroke: blue }</style>'
+            '<g id="m"><line x1="0" y1="0" x2="9" y2="0"/></g>'
+            '<line class="v" x1="0" y1="5" x2="9" y2="5"/>')
+    p = parse_svg(svg(body))
+    assert any("g#m > line" in w for w in p.warnings)
+
+
+def test_inherit_and_current_color():
+    body = ('<g stroke="red"><line stroke="inherit" x1="0" y1="0" x2="9" y2="0"/></g>'
+            '<g color="blue"><line stroke="currentColor" x1="0" y1="5" x2="9" y2="5"/></g>')
+    assert [c.assignment for c in parse_svg(svg(body)).creases] == ["M", "V"]
+
+
+def test_missing_physical_size_warns_and_bad_sizes_are_refused():
+    p = parse_svg(svg('<line x1="0" y1="0" x2="96" y2="0" stroke="red"/>',
+                      'width="100%" viewBox="0 0 100 100"'))
+    assert any("96 px per inch" in w for w in p.warnings)
+    with pytest.raises(PatternError, match="above zero"):
+        parse_svg(svg('<line x1="0" y1="0" x2="9" y2="0" stroke="red"/>',
+                      'width="-100mm" height="100mm" viewBox="0 0 100 100"'))
+
+
+def test_stroked_circles_are_ignored_with_a_warning():
+    p = parse_svg(svg('<circle cx="5" cy="5" r="3" stroke="red"/>'
+                      '<line x1="0" y1="0" x2="9" y2="0" stroke="red"/>'))
+    assert len(p.creases) == 1 and any("circle" in w for w in p.warnings)

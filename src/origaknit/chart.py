@@ -168,6 +168,40 @@ class Chart:
             raise OrigaknitError(f"malformed chart document ({exc})", source=where) from None
 
 
+def size_text(stitches: int, rows: int) -> str:
+    """``48 stitches x 62 rows``, singular where it should be."""
+    return (f"{stitches} stitch{'es' if stitches != 1 else ''} x "
+            f"{rows} row{'s' if rows != 1 else ''}")
+
+
+def describe_join(join: Join, width: int, height: int) -> str:
+    """A join edge in words for people: which edge of the chart, which rows or stitches."""
+    (s1, r1), (s2, r2) = join.start, join.end
+    eps = 1e-6
+    if abs(s1 - s2) < eps and (abs(s1) < eps or abs(s1 - width) < eps):
+        side = "left edge (stitch 1)" if abs(s1) < eps else f"right edge (stitch {width})"
+        a, b = sorted((r1, r2))
+        return f"the {side}, rows {_first(a)}-{_last(b)}"
+    if abs(r1 - r2) < eps and (abs(r1) < eps or abs(r1 - height) < eps):
+        edge = "cast-on edge (row 1)" if abs(r1) < eps else f"bind-off edge (row {height})"
+        a, b = sorted((s1, s2))
+        return f"the {edge}, stitches {_first(a)}-{_last(b)}"
+    def cell(s: float, r: float) -> str:
+        return f"stitch {min(_first(s), width)}, row {min(_first(r), height)}"
+
+    return f"from {cell(s1, r1)} to {cell(s2, r2)} (a slanted edge)"
+
+
+def _first(edge: float) -> int:
+    """The cell that starts at or after a continuous edge position, counted from 1."""
+    return int(np.floor(edge + 1e-6)) + 1
+
+
+def _last(edge: float) -> int:
+    """The cell that ends at or before a continuous edge position, counted from 1."""
+    return max(1, int(np.ceil(edge - 1e-6)))
+
+
 def read_chart(path: str | Path) -> Chart:
     """Load a ``<stem>.chart.json`` file."""
     path = Path(path)

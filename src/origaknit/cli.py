@@ -235,7 +235,9 @@ def _summary(result: Any) -> str:
     from .gauge import Gauge
 
     g = Gauge.parse(result.gauge)
-    size = (f"{result.width} stitches x {result.height} rows "
+    from .chart import size_text
+
+    size = (f"{size_text(result.width, result.height)} "
             f"({result.width / g.stitches_per_cm:.1f} x {result.height / g.rows_per_cm:.1f} cm)")
     kinds = [f"knit {counts['k']} ({counts['fusible']} with fusible)", f"purl {counts['p']}",
              f"tuck {counts['t']}", f"left twist {counts['l']}", f"right twist {counts['r']}"]

@@ -219,6 +219,18 @@ def stitch_layers(pattern: CreasePattern, sheet: Sheet, grid: Grid, rules: Rules
         warnings.append(
             f"{len(silent)} crease(s) cross no cell centre and make no stitch (shorter than a "
             f"stitch, or outside the sheet): {names}")
+    stitched = layers[0]
+    made = set()
+    for kind in ("purl", "tuck", C.LEFT_TWIST, C.RIGHT_TWIST):
+        r, c, i = claims.get(kind)
+        inside = (r >= 0) & (r < grid.rows) & (c >= 0) & (c < grid.stitches)
+        hit = ~np.isin(stitched[r[inside], c[inside]], (C.KNIT, C.NO_STITCH))
+        made.update(np.unique(i[inside][hit]).tolist())
+    lost = [pattern.creases[i].describe() for i in sorted(claimed - made)]
+    if lost:
+        names = ", ".join(lost[:5]) + (" ..." if len(lost) > 5 else "")
+        warnings.append(f"{len(lost)} crease(s) lost every stitch (at intersections, or the "
+                        f"chart is too small for their units) and stay knit: {names}")
     return Layers(layers[0], layers[1], layers[2], layers[3], tuple(warnings))
 
 

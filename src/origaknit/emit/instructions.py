@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from ..chart import describe_join
 from ..plan import YARN_WORDS, Pass, Plan
 
 SIDE = {"right": "COR", "left": "COL"}
@@ -339,19 +340,11 @@ class _Writer:
         return out
 
     def _join_text(self, join: Any) -> str:
-        (s1, r1), (s2, r2) = join.start, join.end
-        w, h = self.plan.chart.width, self.plan.chart.height
-        if abs(s1 - s2) < 1e-6 and (abs(s1) < 1e-6 or abs(s1 - w) < 1e-6):
-            side = "left edge seen from the front" if abs(s1) < 1e-6 else \
-                "right edge seen from the front"
-            needle = self.plan.needle(0 if abs(s1) < 1e-6 else w - 1)
-            a, b = sorted((r1, r2))
-            return f"the {side} (needle {needle}), rows {int(a) + 1}-{max(int(a) + 1, round(b))}"
-        if abs(r1 - r2) < 1e-6 and (abs(r1) < 1e-6 or abs(r1 - h) < 1e-6):
-            edge = "cast-on edge" if abs(r1) < 1e-6 else "bind-off edge"
-            a, b = sorted((s1, s2))
-            lo, hi = int(a), max(int(a), round(b) - 1)
-            return f"the {edge}, stitches {lo + 1}-{hi + 1} ({self.plan.needle(hi)}-" \
-                   f"{self.plan.needle(lo)})"
-        return (f"from stitch {s1:.1f}, row {r1:.1f} to stitch {s2:.1f}, row {r2:.1f} (chart "
-                "coordinates from the lower-left corner)")
+        chart = self.plan.chart
+        text = describe_join(join, chart.width, chart.height)
+        (s1, _), (s2, _) = join.start, join.end
+        if abs(s1 - s2) < 1e-6 and abs(s1) < 1e-6:
+            text += f", needle {self.plan.needle(0)}"
+        elif abs(s1 - s2) < 1e-6 and abs(s1 - chart.width) < 1e-6:
+            text += f", needle {self.plan.needle(chart.width - 1)}"
+        return text

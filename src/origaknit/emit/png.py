@@ -13,7 +13,7 @@ import numpy as np
 from PIL import Image, ImageDraw, ImageFont, PngImagePlugin
 
 from .. import chart as C
-from ..chart import Chart
+from ..chart import Chart, size_text
 
 #: The paper's Figure 4 colours, plus a neutral for cells outside the sheet.
 COLOURS = {
@@ -108,23 +108,28 @@ def _font(size: int) -> ImageFont.ImageFont | ImageFont.FreeTypeFont:
 
 
 def _body(chart: Chart, c: int) -> np.ndarray:
-    kinds = kind_layer(chart)[::-1]  # top row of the image = last row knitted
+    """Cells from tiles, then grid lines; thin lines skip the inside of a 2-cell unit so a
+    twist or tuck reads as one symbol (every 10th, heavy line is kept for counting)."""
+    by_row = kind_layer(chart)
+    kinds = by_row[::-1]  # top row of the image = last row knitted
     tiles = _tiles(c)
     h, w = kinds.shape
     body = tiles[kinds].transpose(0, 2, 1, 3, 4).reshape(h * c, w * c, 3).copy()
     heavy = max(2, c // 6)
+    pair_left = np.isin(by_row, (LT_L, RT_L))[::-1]
+    tuck_low = by_row == TUCK_LOW
     for k in range(w + 1):
         x = min(k * c, w * c - 1)
         if k % 10 == 0 or k == w:
             body[:, max(0, x - heavy // 2): x + (heavy + 1) // 2] = HEAVY
         else:
-            body[:, x] = GRID
-    for k in range(h + 1):  # rows counted from the bottom
+            body[np.repeat(~pair_left[:, k - 1], c), x] = GRID
+    for k in range(h + 1):  # boundary k lies between chart rows k-1 and k
         y = min(h * c - k * c, h * c - 1)
         if k % 10 == 0 or k == h:
             body[max(0, y - heavy // 2): y + (heavy + 1) // 2, :] = HEAVY
         else:
-            body[y, :] = GRID
+            body[y, np.repeat(~tuck_low[k - 1], c)] = GRID
     return body
 
 
@@ -137,7 +142,7 @@ def render_png(chart: Chart, note: str | None = None) -> bytes:
     g = chart.gauge
     title = [
         f"{chart.source}  -  gauge {g} per cm ({g.stitches_per_cm * 10:g} x "
-        f"{g.rows_per_cm * 10:g} per 10 cm)  -  {w} stitches x {h} rows "
+        f"{g.rows_per_cm * 10:g} per 10 cm)  -  {size_text(w, h)} "
         f"({w / g.stitches_per_cm:.1f} x {h / g.rows_per_cm:.1f} cm)",
         "seen from the front (knit side); row 1 at the bottom is knitted first; "
         "stitch 1 at the left",
@@ -165,12 +170,15 @@ def render_png(chart: Chart, note: str | None = None) -> bytes:
         draw.text((pad, pad + i * 22), text, fill=INK, font=title_font)
     every = 1 if c >= 10 else 5
     for row in range(1, h + 1):
-        if row % every and row != 1:
+        if row % every and row not in (1, h):
             continue
         y = y0 + (h - row) * c + c // 2
         draw.text((x0 - 4, y), str(row), fill=INK, font=font, anchor="rm")
         draw.text((x0 + w * c + 4, y), str(row), fill=INK, font=font, anchor="lm")
-    labels = [1, *range(5 if c >= 14 else 10, w + 1, 5 if c >= 14 else 10)]
+    step = 5 if c >= 14 else 10
+    labels = [1, *range(step, w + 1, step)]
+    if labels[-1] != w and w - labels[-1] >= 3:
+        labels.append(w)
     for stitch in labels:
         x = x0 + (stitch - 1) * c + c // 2
         draw.text((x, y0 + h * c + 4), str(stitch), fill=INK, font=font, anchor="mt")

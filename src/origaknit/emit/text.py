@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import chart as C
-from ..chart import Chart
+from ..chart import Chart, describe_join, size_text
 
 #: (glyph, meaning) in key order. Upper case marks the first cell of a 2-cell unit.
 GLYPHS = (
@@ -37,7 +37,7 @@ def render_text(chart: Chart) -> str:
     lines = [
         f"origaknit chart: {chart.source}",
         f"gauge {g} per cm ({g.stitches_per_cm * 10:g} stitches x {g.rows_per_cm * 10:g} rows "
-        f"per 10 cm); {w} stitches x {h} rows; sheet {chart.sheet_mm[0]:.1f} x "
+        f"per 10 cm); {size_text(w, h)}; sheet {chart.sheet_mm[0]:.1f} x "
         f"{chart.sheet_mm[1]:.1f} mm",
         "seen from the front (knit side); row 1 (bottom) is knitted first; stitch 1 is at the left",
         "",
@@ -64,12 +64,9 @@ def render_text(chart: Chart) -> str:
         lines.append(f"  {glyph:<3} {meaning}")
     if chart.joins:
         lines.append("")
-        lines.append("joins (seam these edges; stitch and row positions from the lower-left "
-                     "corner):")
+        lines.append("joins (edges to seam together):")
         for join in chart.joins:
-            (s1, r1), (s2, r2) = join.start, join.end
-            lines.append(f"  {join.source}: stitch {s1:.1f}, row {r1:.1f} -> stitch {s2:.1f}, "
-                         f"row {r2:.1f}")
+            lines.append(f"  {join.source}: {describe_join(join, w, h)}")
     if chart.warnings:
         lines.append("")
         lines.append("warnings:")

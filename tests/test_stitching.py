@@ -201,10 +201,12 @@ def test_a_crease_running_past_the_edge_is_clipped_to_the_sheet():
 
 
 def test_a_near_duplicate_diagonal_still_twists():
-    one = chart_of((0, 0, 100, 100, "M"), gauge="2x2")
-    two = chart_of((0, 0, 100, 100, "M"), (0, 0.001, 100, 100.001, "M"), gauge="2x2")
-    skew = chart_of((0, 0, 100, 100, "M"), (0, 0, 100, 100.0005, "M"), gauge="2x2")
-    assert np.count_nonzero(one.stitches == "r") == 20  # 10 pairs, every second row
+    # (a gauge where the line does not pass exactly through cell boundaries, which a hair's
+    # difference could round either way)
+    one = chart_of((0, 0, 100, 100, "M"), gauge="3x4")
+    two = chart_of((0, 0, 100, 100, "M"), (0, 0.001, 100, 100.001, "M"), gauge="3x4")
+    skew = chart_of((0, 0, 100, 100, "M"), (0, 0, 100, 100.0005, "M"), gauge="3x4")
+    assert np.count_nonzero(one.stitches == "r") == 40  # 20 pairs, every second row
     assert np.array_equal(two.stitches, one.stitches)
     assert np.array_equal(skew.stitches, one.stitches)
 

@@ -148,7 +148,9 @@ def _compile_and_write(job: Job, output_dir: str) -> Result:
         written = write_outputs(chart, Path(output_dir) / job.subdir, job.stem,
                                 job.settings["format"].split(","), timings,
                                 Context(job.settings["machine"], job.settings["first-needle"],
-                                        job.settings["tension"]))
+                                        job.settings["tension"],
+                                        selection_invert=job.settings["selection-invert"],
+                                        selection_mirror=job.settings["selection-mirror"]))
     except OrigaknitError as exc:
         result.error = (str(exc) if exc.source == str(job.source)
                         else f"{job.source}: {exc}")

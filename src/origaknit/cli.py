@@ -56,8 +56,8 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
                      help="Stitches x rows per cm of relaxed plain knitting (3.2x4.1), or per "
                           "10 cm (32x41/10cm)."),
         click.option("-f", "--format", "format_", metavar="LIST",
-                     help="Comma-separated outputs: json, txt, png, instructions, plan  "
-                          "[default: json,txt,png]"),
+                     help="Comma-separated outputs: json, txt, png, instructions, plan, "
+                          "needles, punchcard, ec1  [default: json,txt,png]"),
         click.option("--rules", metavar="FILE",
                      help="A YAML rule table laid over the built-in one (see the README)."),
         click.option("--width-mm", type=float, metavar="MM",
@@ -76,6 +76,10 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
                      help="Tension dial setting of the gauge swatch, for the instructions."),
         click.option("--convention", metavar="NAME",
                      help="SVG colour convention  [default: origaknit]"),
+        click.option("--selection-invert", is_flag=True, default=None,
+                     help="Needle selection image: swap black and white."),
+        click.option("--selection-mirror", is_flag=True, default=None,
+                     help="Needle selection image: reverse its columns (not the sheet)."),
         click.option("--no-project", is_flag=True, help="Ignore origaknit.yaml project files."),
         click.option("-r", "--recursive", is_flag=True, help="Look for patterns in subfolders."),
     ]
@@ -90,6 +94,8 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
             "scale": kwargs.pop("scale"), "fusible": kwargs.pop("fusible"),
             "machine": kwargs.pop("machine"), "convention": kwargs.pop("convention"),
             "first-needle": kwargs.pop("first_needle"), "tension": kwargs.pop("tension"),
+            "selection-invert": kwargs.pop("selection_invert"),
+            "selection-mirror": kwargs.pop("selection_mirror"),
         }
         return command(**kwargs)
 

@@ -48,12 +48,56 @@ class Machine:
     max_carry_stitches: int = 6
     methods: tuple[tuple[str, Method], ...] = ()
     yarns: tuple[tuple[str, dict[str, Any]], ...] = ()
+    patterning: str = "none"  # electronic, punchcard or none
+    punchcard: str | None = None
+    mylar: str | None = None
+    selected_means: str = "knit"
+    first_pass: str = "bottom"
+    knit_side: bool = True
 
     def method(self, name: str) -> Method:
         return dict(self.methods)[name]
 
     def yarn(self, name: str) -> dict[str, Any]:
         return dict(self.yarns).get(name, {})
+
+
+@dataclass(frozen=True)
+class Card:
+    """A punchcard or mylar sheet: its grid, how it reads, and its printed size."""
+
+    key: str
+    name: str
+    kind: str
+    stitches: int
+    period_must_divide: bool
+    min_rows: int
+    overlap_rows: int
+    read_offset_rows: int
+    hole_means: str
+    mirror: bool
+    column_pitch_mm: float
+    row_pitch_mm: float
+    hole_diameter_mm: float
+    side_margin_mm: float
+    end_margin_mm: float
+    verified: bool
+
+
+@cache
+def load_card(key: str) -> Card:
+    folder = resources.files("origaknit").joinpath("data/cards")
+    names = sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
+    if key not in names:
+        raise UsageError(f"unknown card {key!r}; known: {', '.join(names)}")
+    data = yaml.safe_load(folder.joinpath(f"{key}.yaml").read_text("utf-8"))
+    return Card(key, str(data["name"]), str(data["kind"]), int(data["stitches"]),
+                bool(data["period_must_divide"]), int(data["min_rows"]),
+                int(data["overlap_rows"]), int(data["read_offset_rows"]),
+                str(data["hole_means"]), bool(data["mirror"]), float(data["column_pitch_mm"]),
+                float(data["row_pitch_mm"]), float(data["hole_diameter_mm"]),
+                float(data["side_margin_mm"]), float(data["end_margin_mm"]),
+                bool(data.get("verified", False)))
 
 
 def known_machines() -> list[str]:
@@ -94,6 +138,7 @@ def _build(key: str, data: dict[str, Any]) -> Machine:
     carriages = data.get("carriages") or {}
     limits = data.get("limits") or {}
     methods = data.get("methods") or {}
+    image = data.get("selection_image") or {}
     missing = [m for m in METHODS if m not in methods]
     if missing:
         raise ValueError(f"methods missing: {', '.join(missing)}")
@@ -113,4 +158,10 @@ def _build(key: str, data: dict[str, Any]) -> Machine:
         methods=tuple((name, Method(" ".join(str(m["text"]).split()), bool(m.get("verified"))))
                       for name, m in methods.items()),
         yarns=tuple((name, dict(y)) for name, y in (data.get("yarns") or {}).items()),
+        patterning=str(data.get("patterning", "none")),
+        punchcard=data.get("punchcard"),
+        mylar=data.get("mylar"),
+        selected_means=str(image.get("selected_means", "knit")),
+        first_pass=str(image.get("first_pass", "bottom")),
+        knit_side=bool(image.get("knit_side", True)),
     )

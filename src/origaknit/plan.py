@@ -63,6 +63,7 @@ class Pass:
     blocks: list[Block] = field(default_factory=list)
     operations: list[dict[str, Any]] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    selection_row: int | None = None  # row of the needle selection this pass reads, from 1
 
     @property
     def start_side(self) -> str:
@@ -135,6 +136,7 @@ def _pass_dict(plan: Plan, p: Pass) -> dict[str, Any]:
         "carriage": p.carriage,
         "needles_in_work": [plan.needle(hi), plan.needle(lo)] if hi >= lo else [],
     }
+    out["selection_row"] = p.selection_row
     if p.carriage == "main":
         out["yarn"] = p.yarn
     else:
@@ -201,6 +203,9 @@ class _Builder:
             else:
                 yarn = YARN_NAMES[yarns[0]] if yarns else "main"
                 passes.append(Pass(r + 1, direction, "main", runs[r], yarn=yarn))
+        main = [p for p in passes if p.carriage == "main"]
+        for index, p in enumerate(main, start=1):
+            p.selection_row = index
         plan = Plan(chart, machine, self.placement, passes, [], self.checks)
         self._shape(plan)
         balls = self._intarsia(plan)

@@ -67,6 +67,8 @@ OPTIONS: dict[str, tuple[Callable[[Any], Any], Any]] = {
     "convention": (_text, "origaknit"),
     "first-needle": (_text, None),
     "tension": (_text, None),
+    "selection-invert": (_flag, False),
+    "selection-mirror": (_flag, False),
 }
 _PATH_OPTIONS = ("rules",)
 

@@ -18,8 +18,10 @@ class Context:
     """What machine-level formats need beyond the chart; the plan is built once and shared."""
 
     def __init__(self, machine: str = "sk840", first_needle: str | None = None,
-                 tension: str | None = None) -> None:
+                 tension: str | None = None, *, selection_invert: bool = False,
+                 selection_mirror: bool = False) -> None:
         self.machine, self.first_needle, self.tension = machine, first_needle, tension
+        self.selection_invert, self.selection_mirror = selection_invert, selection_mirror
         self._plan: Any = None
 
     def plan(self, chart: Chart) -> Any:
@@ -57,6 +59,22 @@ def _plan(chart: Chart, ctx: Context) -> bytes:
     return ctx.plan(chart).to_json().encode("utf-8")
 
 
+def _needles(chart: Chart, ctx: Context) -> bytes:
+    from .selection import render_needles_png
+
+    return render_needles_png(ctx.plan(chart), invert=ctx.selection_invert,
+                              mirror=ctx.selection_mirror)
+
+
+def _card(kind: str, text: bool) -> Callable[[Chart, Context], bytes]:
+    def render(chart: Chart, ctx: Context) -> bytes:
+        from .selection import render_card
+
+        return render_card(ctx.plan(chart), kind, text=text)
+
+    return render
+
+
 #: format name -> (file suffix, renderer)
 FORMATS: dict[str, tuple[str, Callable[[Chart, Context], bytes]]] = {
     "json": (".chart.json", _json),
@@ -64,7 +82,13 @@ FORMATS: dict[str, tuple[str, Callable[[Chart, Context], bytes]]] = {
     "png": (".chart.png", _png),
     "instructions": (".instructions.md", _instructions),
     "plan": (".plan.json", _plan),
+    "needles": (".needles.png", _needles),
+    "punchcard": (".punchcard.svg", _card("punchcard", text=False)),
+    "punchcard-txt": (".punchcard.txt", _card("punchcard", text=True)),
+    "ec1": (".ec1.svg", _card("ec1", text=False)),
 }
+#: formats that always come with another file
+COMPANIONS = {"punchcard": ("punchcard-txt",)}
 DEFAULT_FORMATS = ("json", "txt", "png")
 
 
@@ -74,10 +98,12 @@ def parse_formats(text: str | Iterable[str]) -> tuple[str, ...]:
     names = [item.strip().lower() for item in items if item.strip()]
     unknown = [n for n in names if n not in FORMATS]
     if unknown or not names:
+        public = [f for f in FORMATS if not any(f in c for c in COMPANIONS.values())]
         raise UsageError(
-            f"unknown format {', '.join(unknown) or '(none)'}; choose from {', '.join(FORMATS)}"
+            f"unknown format {', '.join(unknown) or '(none)'}; choose from {', '.join(public)}"
         )
-    return tuple(dict.fromkeys(names))
+    expanded = [m for n in names for m in (n, *COMPANIONS.get(n, ()))]
+    return tuple(dict.fromkeys(expanded))
 
 
 def output_paths(stem: str, out_dir: str | Path, formats: Iterable[str]) -> dict[str, Path]:

@@ -8,6 +8,17 @@ from ..chart import describe_join
 from ..plan import YARN_WORDS, Pass, Plan
 
 SIDE = {"right": "COR", "left": "COL"}
+
+
+def _rows_text(rows: list[int]) -> str:
+    """``[1, 2, 3, 7]`` -> ``1-3, 7``."""
+    parts: list[list[int]] = []
+    for r in sorted(set(rows)):
+        if parts and parts[-1][-1] == r - 1:
+            parts[-1].append(r)
+        else:
+            parts.append([r])
+    return ", ".join(f"{p[0]}-{p[-1]}" if len(p) > 1 else str(p[0]) for p in parts)
 FLAG = "[unverified: swatch first]"
 _OP_WORDS = {
     "cross": "crosses", "transfer": "transfers", "reform": "latch re-forms",
@@ -94,6 +105,7 @@ class _Writer:
                 else:
                     out.append(f"  - {m.replace('_', ' ')}: {machine.method(m).text}")
         out += self._checks()
+        out += self._selection()
         out += ["", "## Cast on", ""]
         first = passes[0]
         cast = next(op for op in first.operations if op["kind"] == "cast_on")
@@ -104,6 +116,48 @@ class _Writer:
         out += ["", "## Rows", ""]
         out += self._rows()
         out += self._finish()
+        return out
+
+    def _selection(self) -> list[str]:
+        """When the machine selects needles for tuck rows, and which rows select."""
+        plan, machine = self.plan, self.plan.machine
+        cam_rows = [p.row for p in plan.passes for op in p.operations
+                    if op["kind"] == "tuck" and op["method"] == "tuck_cam"]
+        hand_rows = [p.row for p in plan.passes for op in p.operations
+                     if op["kind"] == "tuck" and op["method"] == "tuck_hand"]
+        if not cam_rows and not hand_rows:
+            return []
+        out = ["", "## Needle selection", ""]
+        main = [p for p in plan.passes if p.carriage == "main"]
+        stem = plan.chart.source.rsplit(".", 1)[0] if "." in plan.chart.source else \
+            plan.chart.source
+        if cam_rows:
+            listed = _rows_text(cam_rows)
+            if machine.patterning == "electronic":
+                out.append(
+                    "- Tuck rows on the main carriage take their needles from the electronic "
+                    f"selection: `{stem}.needles.png` (one image row per main-carriage pass, "
+                    f"{len(main)} in all) through an AYAB-protocol interface or a PE1, or the EC1 "
+                    f"sheet `{stem}.ec1.svg`.")
+                out.append(f"- Start the pattern (row 1 of the selection) before row "
+                           f"{main[0].row}, the first main-carriage row; it advances with each "
+                           "main-carriage pass only.")
+            elif machine.patterning == "punchcard":
+                out.append(f"- Insert the card `{stem}.punchcard.svg` with its row 1 at the "
+                           "reading position and lock it; release it before row "
+                           f"{main[0].row} so it turns one row per main-carriage pass; lock it "
+                           f"again after row {main[-1].row}.")
+            else:
+                out.append("- This machine has no needle selection: push the tucking needles "
+                           "by hand.")
+            word = "rows" if len(cam_rows) > 1 else "row"
+            out.append(f"- Cam T (tuck) for {word} {listed}; cam 0 (stocking stitch) for the other "
+                       "main-carriage rows, which select nothing.")
+        if hand_rows:
+            word = "Rows" if len(hand_rows) > 1 else "Row"
+            out.append(f"- {word} {_rows_text(hand_rows)} are knitted with the intarsia carriage, "
+                       "which has no tuck cam and reads no selection: their tucks are made by "
+                       "hand.")
         return out
 
     def _span(self, p: Pass) -> list[str]:

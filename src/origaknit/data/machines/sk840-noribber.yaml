@@ -5,6 +5,15 @@ needles: 200                 # L100..L1, R1..R100, no needle 0            [sure]
 needle_pitch_mm: 4.5         # standard gauge                               [sure]
 start_side: right            # row 1 starts with the carriage on the right (COR), as Japanese
                              # manuals do                                   [sure]
+# Needle selection for tuck rows: electronic (EC1 mylar reader, PE1 controller, or a
+# computer through an AYAB-protocol interface). The SK840 has no punchcard reader. [sure]
+patterning: electronic
+mylar: ec1
+selection_image:
+  selected_means: knit       # a selected (black) needle knits with cam T, others tuck [verify]
+  first_pass: bottom         # the image's bottom row is the first pass              [verify]
+  knit_side: true            # columns as seen from the knit side: pixel 0 = chart
+                             # stitch 1, the knitter's rightmost needle              [verify]
 ribber: null                 # no ribber: purls are re-formed with a latch tool
 carriages:
   main:

@@ -24,6 +24,23 @@ def update_golden(request: pytest.FixtureRequest) -> bool:
     return bool(request.config.getoption("--update-golden"))
 
 
+def check_golden(golden: Path, text: str, update: bool, *, as_json: bool = False) -> None:
+    """Compare ``text`` with a golden file (JSON by content), or rewrite it when updating."""
+    import difflib
+    import json
+
+    if update:
+        golden.write_text(text, encoding="utf-8")
+        return
+    assert golden.exists(), f"missing {golden.name}: run pytest --update-golden"
+    expected = golden.read_text(encoding="utf-8")
+    same = json.loads(expected) == json.loads(text) if as_json else expected == text
+    if not same:
+        diff = "".join(difflib.unified_diff(expected.splitlines(True), text.splitlines(True),
+                                            golden.name, "now", n=1))
+        pytest.fail(f"{golden.name} changed (pytest --update-golden to accept):\n{diff[:6000]}")
+
+
 def svg_patterns() -> list[Path]:
     return sorted(PATTERNS.glob("*.svg"))
 

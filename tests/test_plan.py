@@ -1,7 +1,6 @@
 """The machine plan: a faithful translation of the chart, mirrored onto the bed, with balls,
 operations and checks."""
 
-import difflib
 import json
 from importlib import resources
 
@@ -17,7 +16,7 @@ from origaknit.machine import load_machine
 from origaknit.placement import Placement, needle_index
 from origaknit.plan import PlanError, build_plan, plan_layers
 
-from conftest import GAUGE, GOLDEN, PATTERNS, square, svg_patterns
+from conftest import GAUGE, GOLDEN, PATTERNS, check_golden, square, svg_patterns
 
 
 def hand_chart(stitches, yarns=None, units=None):
@@ -246,13 +245,4 @@ def test_unverified_methods_are_flagged_in_the_instructions():
 def test_golden_instructions(svg, update_golden):
     chart = origaknit.compile(svg, GAUGE)
     text = render_instructions(build_plan(chart, tension="5"))
-    golden = GOLDEN / f"{svg.stem}.instructions.md"
-    if update_golden:
-        golden.write_text(text, encoding="utf-8")
-        return
-    assert golden.exists(), f"missing {golden.name}: run pytest --update-golden"
-    expected = golden.read_text(encoding="utf-8")
-    if expected != text:
-        diff = "".join(difflib.unified_diff(expected.splitlines(True), text.splitlines(True),
-                                            golden.name, "now", n=1))
-        pytest.fail(f"{golden.name} changed (pytest --update-golden to accept):\n{diff[:4000]}")
+    check_golden(GOLDEN / f"{svg.stem}.instructions.md", text, update_golden)

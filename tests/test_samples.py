@@ -1,7 +1,5 @@
 """The shipped patterns: golden charts, SVG/FOLD twins, and the paper's rules on each sample."""
 
-import difflib
-import json
 
 import numpy as np
 import pytest
@@ -9,7 +7,7 @@ import pytest
 import origaknit
 from origaknit.emit.text import render_text
 
-from conftest import GAUGE, GOLDEN, PATTERNS, fold_twin, svg_patterns
+from conftest import GAUGE, GOLDEN, PATTERNS, check_golden, fold_twin, svg_patterns
 from invariants import check_invariants
 
 SAMPLES = [p for p in svg_patterns()]
@@ -36,22 +34,9 @@ def test_svg_and_fold_twins_give_identical_charts(svg):
 @pytest.mark.parametrize("svg", SAMPLES, ids=lambda p: p.stem)
 def test_golden_charts(svg, update_golden):
     chart = origaknit.compile(svg, GAUGE)
-    outputs = {".chart.json": chart.to_json(), ".chart.txt": render_text(chart)}
-    for suffix, text in outputs.items():
-        golden = GOLDEN / f"{svg.stem}{suffix}"
-        if update_golden:
-            golden.write_text(text, encoding="utf-8")
-            continue
-        assert golden.exists(), f"missing {golden.name}: run pytest --update-golden"
-        expected = golden.read_text(encoding="utf-8")
-        if suffix == ".chart.json":
-            same = json.loads(expected) == json.loads(text)  # content, not bytes
-        else:
-            same = expected == text
-        if not same:
-            diff = "".join(difflib.unified_diff(expected.splitlines(True), text.splitlines(True),
-                                                golden.name, "now", n=1))
-            pytest.fail(f"{golden.name} changed (pytest --update-golden to accept):\n{diff}")
+    check_golden(GOLDEN / f"{svg.stem}.chart.json", chart.to_json(), update_golden,
+                 as_json=True)  # content, not bytes
+    check_golden(GOLDEN / f"{svg.stem}.chart.txt", render_text(chart), update_golden)
 
 
 def test_compiles_are_byte_identical_run_to_run(tmp_path):

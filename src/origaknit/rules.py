@@ -11,6 +11,7 @@ from typing import Any
 import yaml
 
 from .errors import RulesError
+from .yaml_mapping import read_mapping
 
 ORIENTATIONS = ("horizontal", "vertical", "slash", "backslash")
 STRAIGHT_STITCHES = ("purl", "tuck", "none")
@@ -77,20 +78,7 @@ def load_rules(path: str | Path | None = None) -> Rules:
     name = "default"
     if path is not None:
         where = str(path)
-        try:
-            user = yaml.safe_load(Path(path).read_text("utf-8"))
-        except FileNotFoundError:
-            raise RulesError("rules file not found", source=where) from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise RulesError(f"cannot read rules file: {exc}", source=where) from None
-        except yaml.YAMLError as exc:
-            mark = getattr(exc, "problem_mark", None)
-            at = f" at line {mark.line + 1}" if mark else ""
-            raise RulesError(f"malformed YAML{at}", source=where) from None
-        if user is None:
-            user = {}
-        if not isinstance(user, dict):
-            raise RulesError("a rules file must be a YAML mapping", source=where)
+        user = read_mapping(path, "rules file", RulesError)
         table = _merge(table, user, _SCHEMA, "", where)
         name = Path(path).name
     return _validate(table, where, name)

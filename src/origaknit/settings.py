@@ -22,9 +22,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from .errors import OrigaknitError, UsageError
+from .yaml_mapping import read_mapping
 
 PROJECT_FILE = "origaknit.yaml"
 
@@ -124,19 +123,7 @@ def _check_options(raw: Any, where: str, context: str) -> dict[str, Any]:
 
 def load_project(path: Path) -> ProjectFile:
     where = str(path)
-    try:
-        raw = yaml.safe_load(path.read_text("utf-8"))
-    except (OSError, UnicodeDecodeError) as exc:
-        raise OrigaknitError(f"cannot read project file: {exc}", source=where) from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        at = f" at line {mark.line + 1}" if mark else ""
-        raise OrigaknitError(f"malformed YAML{at}", source=where) from None
-    if raw is None:
-        raw = {}
-    if not isinstance(raw, Mapping):
-        raise OrigaknitError("a project file must be a YAML mapping", source=where)
-    body = dict(raw)
+    body = dict(read_mapping(path, "project file"))
     patterns_raw = body.pop("patterns", None) or {}
     defaults = _check_options(body, where, "the project file")
     if not isinstance(patterns_raw, Mapping):

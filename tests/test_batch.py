@@ -119,9 +119,12 @@ def test_unknown_project_keys_are_errors_naming_the_key(tmp_path):
     result = run("compile", tmp_path / "h.svg", "-o", tmp_path / "out")
     assert result.exit_code == 1
     assert "origaknit.yaml: unknown key 'colour'" in result.output
+    write(tmp_path, "origaknit.yaml", "patterns:\n  h.svg: {gauge: 2x2, flop: maybe}\n")
+    result = run("compile", tmp_path / "h.svg", "-o", tmp_path / "out")
+    assert "unknown key 'flop' in patterns: h.svg" in result.output
     write(tmp_path, "origaknit.yaml", "patterns:\n  h.svg: {gauge: 2x2, flip: maybe}\n")
     result = run("compile", tmp_path / "h.svg", "-o", tmp_path / "out")
-    assert "unknown key 'flip' in patterns: h.svg" in result.output
+    assert "flip must be true or false, got 'maybe'" in result.output
 
 
 def test_missing_gauge_says_where_to_set_it(tmp_path):

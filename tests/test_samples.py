@@ -26,8 +26,10 @@ def test_svg_and_fold_twins_give_identical_charts(svg):
     a = origaknit.compile(svg, GAUGE)
     b = origaknit.compile(fold_twin(svg), GAUGE)
     check_invariants(a)
+    assert a == b  # content: layers, size, gauge, joins
     da, db = a.to_dict(), b.to_dict()
     assert da.pop("source") == svg.name and db.pop("source") == fold_twin(svg).name
+    da.pop("cleanup"), db.pop("cleanup")  # the FOLD twin's edges are merged first
     assert da == db
 
 

@@ -270,3 +270,23 @@ def test_pattern_builder_refuses_unknown_assignments():
     with pytest.raises(ValueError, match="X"):
         CreasePattern.from_segments([(0, 0, 1, 1)], ["X"])
     assert CreasePattern.from_segments([(0, 0, 1, 1)], ["m"]).creases[0].assignment == "M"
+
+
+def test_flip_turns_the_sheet_over_and_mirror_reflects_it():
+    base = ((0, 55, 30, 55, "M"), (0, 0, 100, 100, "M"))  # a short purl row at the left, a "/"
+    plain = origaknit.compile(square(*base), "2x2")
+    flipped = origaknit.compile(square(*base), "2x2", flip=True)
+    mirrored = origaknit.compile(square(*base), "2x2", mirror=True)
+    for c in (flipped, mirrored):
+        check_invariants(c)
+    assert np.count_nonzero(plain.stitches[:, :6] == "p") == 6
+    # seen from the other side the mountain is a valley: a tuck band, now at the right
+    assert np.count_nonzero(flipped.stitches[:, 14:] == "t") == 12
+    assert np.count_nonzero(mirrored.stitches[:, 14:] == "p") == 6
+    # the "/" mountain (right twist) becomes a "\": a valley when turned over (right twist),
+    # still a mountain when mirrored (left twist)
+    assert {"r"} == set(np.unique(flipped.stitches).tolist()) & {"l", "r"}
+    assert {"l"} == set(np.unique(mirrored.stitches).tolist()) & {"l", "r"}
+    assert flipped.stitches[0, 19] == "r" and mirrored.stitches[0, 19] == "l"
+    with pytest.raises(origaknit.OrigaknitError):
+        origaknit.compile(square(*base), "2x2", flip=True, mirror=True)

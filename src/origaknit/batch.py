@@ -135,7 +135,8 @@ def compile_job(job: Job, timings: dict[str, float] | None = None):  # -> Chart
         raise UsageError("no gauge: give --gauge SxR or set gauge in origaknit.yaml")
     return compile_pattern(job.source, s["gauge"], width_mm=s["width-mm"], scale=s["scale"],
                            rules=s["rules"], fusible=s["fusible"], convention=s["convention"],
-                           machine=s["machine"], timings=timings)
+                           machine=s["machine"], flip=s["flip"], mirror=s["mirror"],
+                           timings=timings)
 
 
 def _compile_and_write(job: Job, output_dir: str) -> Result:
@@ -164,6 +165,7 @@ def _compile_and_write(job: Job, output_dir: str) -> Result:
     result.width, result.height = chart.width, chart.height
     result.counts = chart.counts()
     result.warnings = chart.warnings
+    result.extra = {"cleanup": chart.cleanup}
     result.outputs = tuple(str(p) for p in written)
     result.timings = timings
     result.gauge = str(chart.gauge)

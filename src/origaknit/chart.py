@@ -70,6 +70,8 @@ class Chart:
     joins: tuple[Join, ...] = ()
     sheet_mm: tuple[float, float] = (0.0, 0.0)
     warnings: tuple[str, ...] = ()
+    #: what cleanup changed before rasterizing (merges, snaps, extensions), for the summary
+    cleanup: tuple[str, ...] = ()
     #: (rows, stitches) int32: index into ``crease_sources`` of the crease behind each cell, -1
     crease_index: np.ndarray | None = field(default=None, compare=False, repr=False)
     crease_sources: tuple[str, ...] = field(default=(), compare=False, repr=False)
@@ -133,6 +135,7 @@ class Chart:
                 for j in self.joins
             ],
             "warnings": list(self.warnings),
+            "cleanup": list(self.cleanup),
             "legend": {"stitches": STITCH_NAMES, "yarns": YARN_NAMES, "units": UNIT_NAMES},
         }
 
@@ -163,7 +166,8 @@ class Chart:
             gauge = Gauge(float(spec["stitches_per_cm"]), float(spec["rows_per_cm"]))
             return cls(str(doc.get("source", "")), gauge, *layers, joins=joins,
                        sheet_mm=(float(sheet.get("width", 0)), float(sheet.get("height", 0))),
-                       warnings=tuple(doc.get("warnings", ())))
+                       warnings=tuple(doc.get("warnings", ())),
+                       cleanup=tuple(doc.get("cleanup", ())))
         except (KeyError, TypeError, ValueError, AttributeError) as exc:
             raise OrigaknitError(f"malformed chart document ({exc})", source=where) from None
 

@@ -1,17 +1,129 @@
-"""Crease cleanup before rasterizing: collinear pieces of one crease become one crease.
+"""Crease cleanup before rasterizing, each step counted for the summary.
 
 Tools split a crease wherever another crease meets it (a FOLD file's edges end at every
-vertex), while an SVG draws it as one line; drawings also repeat a line, or draw it twice a
-hair apart. Merging collinear, touching or overlapping pieces of the same assignment makes all
-these forms compile to the same chart. A mountain and a valley drawn on the same line cannot
-both be knitted: that is reported.
+vertex), while an SVG draws it as one line; drawings also repeat a line, draw it twice a hair
+apart, leave ends a hair off a vertex, or stop a crease just short of one. Snapping, extending
+and merging make all these forms compile to the same chart. A mountain and a valley drawn on
+the same line cannot both be knitted: that is reported.
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+
+import numpy as np
 
 from .model import Crease, CreasePattern
+
+#: Vertices closer than this (relative to the pattern's size) are one vertex.
+SNAP_TOLERANCE = 1e-4
+#: A crease end this close (relative) short of a vertex, on the crease's line, reaches it.
+EXTEND_TOLERANCE = 2e-3
+
+
+@dataclass(frozen=True)
+class CleanupReport:
+    snapped: int = 0
+    extended: int = 0
+    dropped: int = 0
+    merged_pieces: int = 0
+    merged_into: int = 0
+
+    def lines(self) -> tuple[str, ...]:
+        out = []
+        if self.merged_pieces:
+            out.append(f"{self.merged_pieces} collinear pieces merged into {self.merged_into} "
+                       "crease(s)")
+        if self.snapped:
+            out.append(f"{self.snapped} crease end(s) snapped onto a nearby vertex")
+        if self.extended:
+            out.append(f"{self.extended} crease end(s) extended to the vertex they stopped short "
+                       "of")
+        if self.dropped:
+            out.append(f"{self.dropped} zero-length edge(s) dropped")
+        return tuple(out)
+
+
+def clean(pattern: CreasePattern) -> tuple[CreasePattern, CleanupReport]:
+    """Snap, extend, drop and merge; the pattern keeps its sources and warnings."""
+    if not pattern.creases:
+        return pattern, CleanupReport()
+    xmin, ymin, xmax, ymax = pattern.bounds()
+    size = max(xmax - xmin, ymax - ymin, 1e-12)
+    xy = pattern.coords()
+    ends = xy.reshape(-1, 2)
+    snapped_ends, snapped = _snap(ends, SNAP_TOLERANCE * size)
+    xy = snapped_ends.reshape(-1, 4)
+    xy, extended = _extend(xy, EXTEND_TOLERANCE * size, SNAP_TOLERANCE * size)
+    keep = np.hypot(xy[:, 2] - xy[:, 0], xy[:, 3] - xy[:, 1]) > 0
+    creases = tuple(
+        Crease(float(a), float(b), float(c), float(d), k.assignment, k.source, k.fold_angle)
+        for (a, b, c, d), k, ok in zip(xy.tolist(), pattern.creases, keep.tolist(), strict=True)
+        if ok
+    )
+    moved = CreasePattern(creases, pattern.name, pattern.physical, pattern.warnings)
+    merged, pieces, into = _merge(moved)
+    return merged, CleanupReport(snapped, extended, int((~keep).sum()), pieces, into)
+
+
+def _snap(points: np.ndarray, tol: float) -> tuple[np.ndarray, int]:
+    """Move points within ``tol`` of an earlier point onto it (grid-hashed, deterministic)."""
+    if tol <= 0 or len(points) < 2:
+        return points, 0
+    keys = np.floor(points / tol).astype(np.int64)
+    cells: dict[tuple[int, int], list[int]] = {}
+    out = points.copy()
+    moved = 0
+    for i, (kx, ky) in enumerate(keys.tolist()):
+        best = None
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                for j in cells.get((kx + dx, ky + dy), ()):
+                    d = math.hypot(out[j, 0] - points[i, 0], out[j, 1] - points[i, 1])
+                    if d <= tol and (best is None or d < best[0]):
+                        best = (d, j)
+        if best is not None:
+            if best[0] > 0:
+                moved += 1
+            out[i] = out[best[1]]
+        else:
+            cells.setdefault((kx, ky), []).append(i)
+    return out, moved
+
+
+def _extend(xy: np.ndarray, reach: float, tol: float) -> tuple[np.ndarray, int]:
+    """Carry a dangling crease end forward onto a vertex just ahead of it on its line."""
+    ends = xy.reshape(-1, 2)
+    rounded = [tuple(p) for p in np.round(ends / max(tol, 1e-300)).astype(np.int64).tolist()]
+    counts: dict[tuple[int, int], int] = {}
+    for key in rounded:
+        counts[key] = counts.get(key, 0) + 1
+    dangling = [i for i, key in enumerate(rounded) if counts[key] == 1]
+    if not dangling:
+        return xy, 0
+    shared = np.array([i for i, key in enumerate(rounded) if counts[key] > 1])
+    if len(shared) == 0:
+        return xy, 0
+    vertices = np.unique(ends[shared], axis=0)
+    out = ends.copy()
+    extended = 0
+    for i in dangling:
+        other = i ^ 1  # the crease's other end
+        direction = ends[i] - ends[other]
+        length = float(np.hypot(*direction))
+        if length == 0:
+            continue
+        u = direction / length
+        rel = vertices - ends[i]
+        along = rel @ u
+        across = np.abs(rel[:, 0] * u[1] - rel[:, 1] * u[0])
+        ok = (along > 0) & (along <= reach) & (across <= tol)
+        if ok.any():
+            k = int(np.flatnonzero(ok)[np.argmin(along[ok])])
+            out[i] = vertices[k]
+            extended += 1
+    return out.reshape(-1, 4), extended
 
 #: Pieces whose lines differ by less than this (relative to the pattern's size) are one line.
 RELATIVE_TOLERANCE = 1e-5
@@ -20,9 +132,15 @@ ANGLE_TOLERANCE = 1e-5
 
 
 def merge_collinear(pattern: CreasePattern) -> CreasePattern:
+    """The pattern with collinear, touching or overlapping pieces of one assignment merged."""
+    return _merge(pattern)[0]
+
+
+def _merge(pattern: CreasePattern) -> tuple[CreasePattern, int, int]:
+    """(merged pattern, pieces that were merged, creases they became)."""
     creases = list(pattern.creases)
     if len(creases) < 2:
-        return pattern
+        return pattern, 0, 0
     xmin, ymin, xmax, ymax = pattern.bounds()
     tol = RELATIVE_TOLERANCE * max(xmax - xmin, ymax - ymin, 1e-12)
     keyed = []
@@ -45,6 +163,7 @@ def merge_collinear(pattern: CreasePattern) -> CreasePattern:
             groups.append([item])
     merged: list[tuple[int, Crease]] = []
     warnings = list(pattern.warnings)
+    pieces = into = 0
     for group in groups:
         ux, uy = group[0][3], group[0][4]
         spans: dict[str, list[tuple[float, float, int]]] = {}
@@ -63,6 +182,10 @@ def merge_collinear(pattern: CreasePattern) -> CreasePattern:
                     runs.append((lo, hi, [index]))
             joined[letter] = runs
             merged.extend(_joined(run[2], creases, ux, uy) for run in runs)
+            for run in runs:
+                if len(run[2]) > 1:
+                    pieces += len(run[2])
+                    into += 1
         for a_lo, a_hi, a_ids in joined.get("M", []):
             for b_lo, b_hi, b_ids in joined.get("V", []):
                 if min(a_hi, b_hi) - max(a_lo, b_lo) > tol:
@@ -71,10 +194,10 @@ def merge_collinear(pattern: CreasePattern) -> CreasePattern:
                         "(valley) lie on the same line: the chart gets both stitches there, "
                         "which folds neither way; fix the pattern")
     if len(merged) == len(creases) and len(warnings) == len(pattern.warnings):
-        return pattern
+        return pattern, 0, 0
     merged.sort(key=lambda m: m[0])
-    return CreasePattern(tuple(c for _, c in merged), pattern.name, pattern.physical,
-                         tuple(warnings))
+    return (CreasePattern(tuple(c for _, c in merged), pattern.name, pattern.physical,
+                          tuple(warnings)), pieces, into)
 
 
 def _joined(indices: list[int], creases: list[Crease], ux: float,

@@ -76,6 +76,11 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
                      help="Tension dial setting of the gauge swatch, for the instructions."),
         click.option("--convention", metavar="NAME",
                      help="SVG colour convention  [default: origaknit]"),
+        click.option("--flip", is_flag=True, default=None,
+                     help="Turn the sheet over: left and right exchange, mountains become "
+                          "valleys."),
+        click.option("--mirror", is_flag=True, default=None,
+                     help="Knit the mirror-image design (left and right exchange only)."),
         click.option("--selection-invert", is_flag=True, default=None,
                      help="Needle selection image: swap black and white."),
         click.option("--selection-mirror", is_flag=True, default=None,
@@ -94,6 +99,7 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
             "scale": kwargs.pop("scale"), "fusible": kwargs.pop("fusible"),
             "machine": kwargs.pop("machine"), "convention": kwargs.pop("convention"),
             "first-needle": kwargs.pop("first_needle"), "tension": kwargs.pop("tension"),
+            "flip": kwargs.pop("flip"), "mirror": kwargs.pop("mirror"),
             "selection-invert": kwargs.pop("selection_invert"),
             "selection-mirror": kwargs.pop("selection_mirror"),
         }
@@ -250,6 +256,8 @@ def _summary(result: Any) -> str:
     if counts["."]:
         kinds.append(f"no stitch {counts['.']}")
     lines = [f"{result.job.source}: {size}", "  cells: " + ", ".join(kinds)]
+    for note in result.extra.get("cleanup", ()):
+        lines.append(f"  cleanup: {note}")
     if result.warnings:
         lines.append(f"  {len(result.warnings)} warning(s), printed above")
     lines.append("  wrote " + ", ".join(result.outputs))

@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 
 from .chart import Chart, Join
-from .cleanup import merge_collinear
+from .cleanup import clean
 from .errors import FitError, PatternError, UsageError
 from .gauge import Gauge
 from .grid import Grid
@@ -29,14 +29,18 @@ def compile(  # noqa: A001 - the library's verb; shadowing the builtin is delibe
     fusible: bool = True,
     convention: str = "origaknit",
     machine: str = "sk840",
+    flip: bool = False,
+    mirror: bool = False,
     timings: dict[str, float] | None = None,
 ) -> Chart:
     """Compile a crease pattern (a file path or a :class:`CreasePattern`) into a knit chart.
 
     ``gauge`` is ``"3.2x4.1"`` (stitches x rows per cm), ``"32x41/10cm"`` or a :class:`Gauge`.
     ``width_mm`` resizes the sheet to that width; ``scale`` multiplies every length (for a FOLD
-    file without physical units, one file unit is read as ``scale`` mm). ``timings``, if
-    given, receives the seconds spent in each stage.
+    file without physical units, one file unit is read as ``scale`` mm). ``flip`` turns the
+    sheet over about its vertical axis (left and right exchange, mountains become valleys);
+    ``mirror`` reflects it left to right without turning it over (the mirror-image design).
+    ``timings``, if given, receives the seconds spent in each stage.
     """
     clock = _Clock(timings)
     gauge = Gauge.parse(gauge)
@@ -51,7 +55,12 @@ def compile(  # noqa: A001 - the library's verb; shadowing the builtin is delibe
         name = Path(source).name
         label = str(source)
     clock.lap("read")
-    pattern = merge_collinear(pattern)
+    if flip and mirror:
+        raise UsageError("--flip and --mirror together are the sheet turned over top to "
+                         "bottom; give one of them")
+    if flip or mirror:
+        pattern = pattern.reflected(turn_over=flip)
+    pattern, report = clean(pattern)
     clock.lap("cleanup")
     try:
         pattern, sheet = _sized(pattern, width_mm, scale)
@@ -80,6 +89,7 @@ def compile(  # noqa: A001 - the library's verb; shadowing the builtin is delibe
         sheet_mm=(sheet.width_mm, sheet.height_mm),
         warnings=tuple(pattern.warnings) + sheet.warnings + layers.warnings,
         crease_index=layers.crease_index,
+        cleanup=report.lines(),
         crease_sources=tuple(c.describe() for c in pattern.creases),
     )
 

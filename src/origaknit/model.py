@@ -111,6 +111,18 @@ class CreasePattern:
         )
         return CreasePattern(creases, self.name, True, self.warnings)
 
+    def reflected(self, *, turn_over: bool) -> CreasePattern:
+        """Left and right exchanged. ``turn_over``: the sheet seen from its other side, where
+        every mountain is a valley (``--flip``); otherwise its mirror-image design
+        (``--mirror``)."""
+        swap = {"M": "V", "V": "M"} if turn_over else {}
+        creases = tuple(
+            Crease(-c.x1, c.y1, -c.x2, c.y2, swap.get(c.assignment, c.assignment), c.source,
+                   (-c.fold_angle if turn_over and c.fold_angle is not None else c.fold_angle))
+            for c in self.creases
+        )
+        return CreasePattern(creases, self.name, self.physical, self.warnings)
+
     def bounds(self) -> tuple[float, float, float, float]:
         xy = self.coords()
         if len(xy) == 0:

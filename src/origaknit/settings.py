@@ -66,6 +66,8 @@ OPTIONS: dict[str, tuple[Callable[[Any], Any], Any]] = {
     "convention": (_text, "origaknit"),
     "first-needle": (_text, None),
     "tension": (_text, None),
+    "flip": (_flag, False),
+    "mirror": (_flag, False),
     "selection-invert": (_flag, False),
     "selection-mirror": (_flag, False),
 }

@@ -388,6 +388,96 @@ def diff_command(was: str, now: str, png_path: str | None) -> None:
     sys.exit(1)
 
 
+def _pattern_options(command: Callable[..., Any]) -> Callable[..., Any]:
+    for option in reversed([
+        click.argument("patterns", nargs=-1, required=True, metavar="PATTERN..."),
+        click.option("-g", "--gauge", metavar="SxR", help="Also size the chart at this gauge."),
+        click.option("--width-mm", type=float, metavar="MM", help="Resize the sheet."),
+        click.option("--scale", type=float, metavar="FACTOR", help="Multiply every length."),
+        click.option("--convention", default="origaknit", show_default=True, metavar="NAME",
+                     help="SVG colour convention."),
+        click.option("--machine", default="sk840", show_default=True, metavar="NAME"),
+        click.option("--json", "as_json", is_flag=True, help="Machine-readable output."),
+    ]):
+        command = option(command)
+    return command
+
+
+@main.command("info", context_settings=CONTEXT)
+@_pattern_options
+def info_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float | None,
+                 scale: float | None, convention: str, machine: str, as_json: bool) -> None:
+    """What was read from each PATTERN: format, units, sheet, creases by kind and orientation,
+    and the chart size at a gauge."""
+    import json
+
+    from .errors import OrigaknitError
+    from .pattern_info import describe, format_info
+
+    failed = 0
+    results = []
+    for pattern in patterns:
+        try:
+            info = describe(pattern, convention=convention, gauge=gauge, width_mm=width_mm,
+                            scale=scale, machine=machine)
+        except OrigaknitError as exc:
+            if exc.exit_status == 2:
+                _fail(exc)
+            failed += 1
+            _error(str(exc) if exc.source else f"{pattern}: {exc}")
+            continue
+        results.append(info)
+        if not as_json:
+            click.echo(format_info(info))
+    if as_json:
+        click.echo(json.dumps(results, indent=1))
+    sys.exit(1 if failed else 0)
+
+
+@main.command("lint", context_settings=CONTEXT)
+@_pattern_options
+def lint_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float | None,
+                 scale: float | None, convention: str, machine: str, as_json: bool) -> None:
+    """Check each PATTERN before knitting: flat-foldability (Maekawa, Kawasaki) at interior
+    vertices, unassigned creases, creases near an orientation threshold, and with a gauge,
+    creases shorter than a stitch or too close together. Exit 1 only for errors: what would
+    make compile fail or knit a wrong chart."""
+    import json
+
+    from .errors import OrigaknitError
+    from .gauge import Gauge
+    from .io import read_pattern
+    from .lint import Finding, lint
+
+    errors = 0
+    report = []
+    for pattern in patterns:
+        findings: list[Finding] = []
+        try:
+            parsed = read_pattern(pattern, convention=convention)
+            findings = lint(parsed, Gauge.parse(gauge) if gauge else None)
+            if gauge:
+                from .compiler import compile as compile_pattern
+
+                chart = compile_pattern(pattern, gauge, width_mm=width_mm,
+                                        scale=scale, convention=convention, machine=machine)
+                findings += [Finding("warning", "compile", w) for w in chart.warnings]
+        except OrigaknitError as exc:
+            if exc.exit_status == 2:
+                _fail(exc)
+            findings.append(Finding("error", "compile", exc.message))
+        errors += sum(1 for f in findings if f.level == "error")
+        report.append({"file": pattern, "findings": [f.to_dict() for f in findings]})
+        if not as_json:
+            if not findings:
+                click.echo(f"{pattern}: no problems found")
+            for f in findings:
+                click.echo(f"{pattern}: {f.level}: {f.message}")
+    if as_json:
+        click.echo(json.dumps(report, indent=1))
+    sys.exit(1 if errors else 0)
+
+
 @main.command("config", context_settings=CONTEXT)
 @click.argument("patterns", nargs=-1, required=True, metavar="PATTERN...")
 @compile_options

@@ -1,0 +1,193 @@
+"""``origaknit lint``: what a designer should fix or know before knitting a pattern.
+
+Flat-foldability (Maekawa, Kawasaki) is only a warning: knit fabric tolerates it, and the
+paper's own preliminary base breaks Maekawa at its centre. Errors are kept for what would make
+compile fail or knit a wrong chart.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .cleanup import clean
+from .errors import OrigaknitError
+from .gauge import Gauge
+from .model import CreasePattern
+from .rules import Rules, load_rules
+from .stitching import classify
+
+#: A crease within this many degrees of an orientation threshold could rasterize either way.
+THRESHOLD_MARGIN_DEG = 2.0
+#: Vertices and sums are compared with these tolerances (relative size, degrees).
+VERTEX_TOLERANCE = 1e-6
+ANGLE_TOLERANCE_DEG = 0.01
+
+
+@dataclass(frozen=True)
+class Finding:
+    level: str  # "error" or "warning"
+    check: str
+    message: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"level": self.level, "check": self.check, "message": self.message}
+
+
+@dataclass(frozen=True)
+class Vertex:
+    x: float
+    y: float
+    folds: tuple[tuple[float, str], ...]  # (angle in degrees, M or V) of each incident fold
+
+
+def interior_vertices(pattern: CreasePattern) -> list[Vertex]:
+    """Vertices of the crease graph (creases split where they cross) away from the outline,
+    each with the folds that meet there."""
+    import shapely
+    from shapely.geometry import LineString, Point
+    from shapely.ops import unary_union
+
+    from .sheet import find_sheet
+
+    folds = [c for c in pattern.creases if c.assignment in ("M", "V", "F", "U")]
+    if not folds:
+        return []
+    xmin, ymin, xmax, ymax = pattern.bounds()
+    tol = VERTEX_TOLERANCE * max(xmax - xmin, ymax - ymin, 1e-12)
+    lines = [LineString([(c.x1, c.y1), (c.x2, c.y2)]) for c in folds]
+    noded = unary_union(lines)
+    pieces = list(getattr(noded, "geoms", [noded]))
+    tree = shapely.STRtree(lines)
+    try:
+        boundary = find_sheet(pattern).polygon.boundary
+    except OrigaknitError:
+        boundary = None
+    incident: dict[tuple[int, int], list[tuple[float, str]]] = {}
+    points: dict[tuple[int, int], tuple[float, float]] = {}
+    for piece in pieces:
+        (ax, ay), (bx, by) = piece.coords[0], piece.coords[-1]
+        mid = Point((ax + bx) / 2, (ay + by) / 2)
+        owners = tree.query(mid, predicate="dwithin", distance=tol * 10)
+        if len(owners) == 0:
+            continue
+        letter = folds[int(min(owners))].assignment
+        for (px, py), (qx, qy) in (((ax, ay), (bx, by)), ((bx, by), (ax, ay))):
+            key = (round(px / tol), round(py / tol))
+            points.setdefault(key, (px, py))
+            angle = math.degrees(math.atan2(qy - py, qx - px)) % 360.0
+            incident.setdefault(key, []).append((angle, letter))
+    out = []
+    for key, items in sorted(incident.items()):
+        x, y = points[key]
+        if boundary is not None and boundary.distance(Point(x, y)) <= tol * 10:
+            continue
+        if len(items) < 2:
+            continue  # a crease ending in the middle of the sheet: no vertex condition
+        out.append(Vertex(x, y, tuple(sorted(items))))
+    return out
+
+
+def maekawa(vertex: Vertex) -> int:
+    """M - V at a vertex (flat-foldable: +2 or -2)."""
+    return sum(1 for _, a in vertex.folds if a == "M") - sum(1 for _, a in vertex.folds
+                                                               if a == "V")
+
+
+def kawasaki(vertex: Vertex) -> float:
+    """The alternating sum of the sector angles between folds (flat-foldable: 0 degrees)."""
+    angles = [a for a, letter in vertex.folds if letter in ("M", "V")]
+    if len(angles) < 2:
+        return 0.0
+    sectors = [(angles[(i + 1) % len(angles)] - angles[i]) % 360.0 for i in range(len(angles))]
+    return float(sum(s if i % 2 == 0 else -s for i, s in enumerate(sectors)))
+
+
+def lint(pattern: CreasePattern, gauge: Gauge | None = None,
+         rules: Rules | None = None) -> list[Finding]:
+    """Findings about a read pattern (mm, y up); size-related checks need ``gauge``."""
+    rules = rules or load_rules()
+    pattern, _ = clean(pattern)
+    findings: list[Finding] = []
+    for vertex in interior_vertices(pattern):
+        letters = {a for _, a in vertex.folds}
+        if letters - {"M", "V"}:
+            continue  # flat or unassigned folds meet here: no condition to check
+        where = f"vertex at ({vertex.x:.2f}, {vertex.y:.2f}) mm"
+        m = maekawa(vertex)
+        if abs(m) != 2:
+            mountains = sum(1 for _, a in vertex.folds if a == "M")
+            findings.append(Finding(
+                "warning", "maekawa",
+                f"{where}: {mountains} mountain(s) and {len(vertex.folds) - mountains} "
+                "valley(s); flat-foldable needs the counts to differ by 2"))
+        k = kawasaki(vertex)
+        if abs(k) > ANGLE_TOLERANCE_DEG:
+            findings.append(Finding(
+                "warning", "kawasaki",
+                f"{where}: alternate angles sum to {180 + k / 2:.2f} and {180 - k / 2:.2f} "
+                "degrees; flat-foldable needs 180 each"))
+    unassigned = [c.source for c in pattern.creases if c.assignment == "U"]
+    if unassigned:
+        findings.append(Finding("warning", "unassigned",
+                                f"{len(unassigned)} unassigned crease(s) make no stitch: "
+                                + _names(unassigned)))
+    folds = [c for c in pattern.creases if c.assignment in ("M", "V")]
+    if folds:
+        xy = np.array([(c.x1, c.y1, c.x2, c.y2) for c in folds])
+        angle = np.degrees(np.arctan2(xy[:, 3] - xy[:, 1], xy[:, 2] - xy[:, 0])) % 180.0
+        t = rules.straight_tolerance_deg
+        near = np.zeros(len(folds), dtype=bool)
+        for threshold in (t, 90 - t, 90 + t, 180 - t):
+            near |= np.abs(angle - threshold) <= THRESHOLD_MARGIN_DEG
+        if near.any():
+            names = [f"{folds[i].source} ({angle[i]:.1f} deg)" for i in np.flatnonzero(near)]
+            findings.append(Finding(
+                "warning", "threshold",
+                f"{len(names)} crease(s) within {THRESHOLD_MARGIN_DEG:g} degrees of an "
+                f"orientation threshold ({t:g} deg) could rasterize either way: "
+                + _names(names)))
+        if gauge is not None:
+            findings += _size_checks(folds, xy, gauge, rules)
+    return findings
+
+
+def _size_checks(folds: list[Any], xy: np.ndarray, gauge: Gauge, rules: Rules) -> list[Finding]:
+    out = []
+    cw, ch = gauge.stitch_mm, gauge.row_mm
+    lengths = np.hypot(xy[:, 2] - xy[:, 0], xy[:, 3] - xy[:, 1])
+    short = [folds[i].source for i in np.flatnonzero(lengths < min(cw, ch))]
+    if short:
+        out.append(Finding("warning", "short",
+                           f"{len(short)} crease(s) shorter than one stitch at gauge {gauge}: "
+                           + _names(short)))
+    classes = classify(xy, rules.straight_tolerance_deg)
+    close = []
+    for name, axis, cell in (("horizontal", 1, ch), ("vertical", 0, cw)):
+        idx = np.flatnonzero(classes == name)
+        if len(idx) < 2:
+            continue
+        level = (xy[idx, axis] + xy[idx, axis + 2]) / 2
+        lo = np.minimum(xy[idx, 1 - axis], xy[idx, 3 - axis])
+        hi = np.maximum(xy[idx, 1 - axis], xy[idx, 3 - axis])
+        order = np.argsort(level, kind="stable")
+        for a, b in zip(order[:-1], order[1:], strict=True):
+            gap = level[b] - level[a]
+            overlap = min(hi[a], hi[b]) - max(lo[a], lo[b])
+            if 0 < gap < cell and overlap > 0:
+                close.append(f"{folds[idx[a]].source} and {folds[idx[b]].source} "
+                             f"({gap:.2f} mm apart)")
+    if close:
+        out.append(Finding("warning", "close",
+                           f"{len(close)} pair(s) of parallel creases closer than one "
+                           f"{'row or stitch'} at gauge {gauge}, so they share stitches: "
+                           + _names(close)))
+    return out
+
+
+def _names(names: list[str], limit: int = 5) -> str:
+    return ", ".join(names[:limit]) + (f" and {len(names) - limit} more" if len(names) > limit
+                                       else "")

@@ -1,0 +1,90 @@
+"""``origaknit info``: what was read from a pattern file, and the chart it would make."""
+
+from __future__ import annotations
+
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+from .cleanup import clean
+from .gauge import Gauge
+from .grid import Grid
+from .machine import load_machine
+from .model import ASSIGNMENT_NAMES
+from .stitching import classify
+
+FORMATS = {".svg": "SVG", ".fold": "FOLD", ".cp": "ORIPA .cp", ".opx": "ORIPA .opx"}
+
+
+def describe(path: str | Path, *, convention: str = "origaknit", gauge: str | None = None,
+             width_mm: float | None = None, scale: float | None = None,
+             machine: str = "sk840") -> dict[str, Any]:
+    """A summary of the pattern as read, for people (``format_info``) or scripts (JSON)."""
+    from .compiler import _sized
+    from .io import read_pattern
+
+    path = Path(path)
+    pattern = read_pattern(path, convention=convention)
+    cleaned, report = clean(pattern)
+    info: dict[str, Any] = {
+        "file": str(path),
+        "format": FORMATS.get(path.suffix.lower(), path.suffix),
+        "convention": convention if path.suffix.lower() == ".svg" else None,
+        "units": "mm" if pattern.physical else "none (size with --width-mm or --scale)",
+    }
+    counts = Counter(c.assignment for c in cleaned.creases)
+    info["creases"] = {ASSIGNMENT_NAMES[k]: counts[k] for k in ASSIGNMENT_NAMES if counts[k]}
+    folds = [c for c in cleaned.creases if c.assignment in ("M", "V")]
+    orientation: dict[str, dict[str, int]] = {}
+    if folds:
+        classes = classify(cleaned.coords()[[i for i, c in enumerate(cleaned.creases)
+                                             if c.assignment in ("M", "V")]], 22.5)
+        for cls, crease in zip(classes.tolist(), folds, strict=True):
+            entry = orientation.setdefault(cls, {"mountain": 0, "valley": 0})
+            entry["mountain" if crease.assignment == "M" else "valley"] += 1
+    info["orientation"] = orientation
+    info["cleanup"] = list(report.lines())
+    warnings = list(pattern.warnings)
+    if pattern.physical or width_mm or scale:
+        sized, sheet = _sized(cleaned, width_mm, scale)
+        info["sheet_mm"] = {"width": round(sheet.width_mm, 3), "height": round(sheet.height_mm, 3),
+                            "rectangular": sheet.rectangular}
+        warnings += list(sheet.warnings)
+        if gauge is not None:
+            g = Gauge.parse(gauge)
+            grid = Grid.over(sheet, g)
+            bed = load_machine(machine)
+            info["chart"] = {"gauge": str(g), "stitches": grid.stitches, "rows": grid.rows,
+                             "width_cm": round(grid.stitches / g.stitches_per_cm, 2),
+                             "height_cm": round(grid.rows / g.rows_per_cm, 2),
+                             "fits": grid.stitches <= bed.needles, "machine": bed.name,
+                             "needles": bed.needles}
+    info["warnings"] = list(dict.fromkeys(warnings))
+    return info
+
+
+def format_info(info: dict[str, Any]) -> str:
+    lines = [info["file"]]
+    fmt = info["format"] + (f", convention {info['convention']}" if info["convention"] else "")
+    lines.append(f"  format: {fmt}")
+    lines.append(f"  units: {info['units']}")
+    if "sheet_mm" in info:
+        s = info["sheet_mm"]
+        shape = "" if s["rectangular"] else " (not a rectangle: cells outside stay unknitted)"
+        lines.append(f"  sheet: {s['width']:.1f} x {s['height']:.1f} mm{shape}")
+    creases = ", ".join(f"{n} {name}" for name, n in info["creases"].items()) or "none"
+    lines.append(f"  creases: {creases}")
+    for cls, n in info["orientation"].items():
+        lines.append(f"    {cls}: {n['mountain']} mountain, {n['valley']} valley")
+    for note in info["cleanup"]:
+        lines.append(f"  cleanup: {note}")
+    if "chart" in info:
+        c = info["chart"]
+        fit = (f"fits the {c['needles']} needles" if c["fits"]
+               else f"too wide for the {c['needles']} needles")
+        lines.append(f"  chart at {c['gauge']}: {c['stitches']} stitches x {c['rows']} rows "
+                     f"({c['width_cm']:.1f} x {c['height_cm']:.1f} cm), {fit} of the "
+                     f"{c['machine']}")
+    for warning in info["warnings"]:
+        lines.append(f"  warning: {warning}")
+    return "\n".join(lines)

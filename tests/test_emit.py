@@ -166,3 +166,17 @@ def test_png_bytes_are_identical_across_processes(tmp_path):
                            check=True).stdout.strip() for _ in range(2)}
     chart = origaknit.compile(PATTERNS / "preliminary-base.svg", GAUGE)
     assert runs == {hashlib.sha256(render_png(chart)).hexdigest()}
+
+
+def test_preview_draws_the_creases_at_the_chart_scale(base):
+    from origaknit.emit.preview import STYLE, render_preview
+
+    chart_png = Image.open(io.BytesIO(render_png(base)))
+    x0, y0, c, w, h = (int(v) for v in chart_png.text["origaknit"].split(","))
+    image = np.asarray(Image.open(io.BytesIO(render_preview(base))).convert("RGB"))
+    assert image.shape[1] > chart_png.width and image.shape[0] == chart_png.height
+    blue = np.all(image == STYLE["V"][0], axis=-1)
+    red = np.all(image == STYLE["M"][0], axis=-1)
+    rows = np.flatnonzero(blue.sum(axis=1) > w * c / 4)  # the dashed horizontal valley
+    assert len(rows) and abs(rows.mean() - (y0 + h * c / 2)) <= c
+    assert red.sum() > 2 * h * c  # two diagonals

@@ -75,6 +75,9 @@ class Chart:
     #: (rows, stitches) int32: index into ``crease_sources`` of the crease behind each cell, -1
     crease_index: np.ndarray | None = field(default=None, compare=False, repr=False)
     crease_sources: tuple[str, ...] = field(default=(), compare=False, repr=False)
+    #: the cleaned creases in mm from the sheet's lower-left corner: (x1, y1, x2, y2, letter)
+    crease_lines: tuple[tuple[float, float, float, float, str], ...] = field(
+        default=(), compare=False, repr=False)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Chart):

@@ -90,6 +90,8 @@ def compile(  # noqa: A001 - the library's verb; shadowing the builtin is delibe
         warnings=tuple(pattern.warnings) + sheet.warnings + layers.warnings,
         crease_index=layers.crease_index,
         cleanup=report.lines(),
+        crease_lines=tuple((c.x1 - sheet.xmin, c.y1 - sheet.ymin, c.x2 - sheet.xmin,
+                            c.y2 - sheet.ymin, c.assignment) for c in pattern.creases),
         crease_sources=tuple(c.describe() for c in pattern.creases),
     )
 

@@ -59,6 +59,12 @@ def _plan(chart: Chart, ctx: Context) -> bytes:
     return ctx.plan(chart).to_json().encode("utf-8")
 
 
+def _preview(chart: Chart, ctx: Context) -> bytes:
+    from .preview import render_preview
+
+    return render_preview(chart)
+
+
 def _needles(chart: Chart, ctx: Context) -> bytes:
     from .selection import render_needles_png
 
@@ -82,6 +88,7 @@ FORMATS: dict[str, tuple[str, Callable[[Chart, Context], bytes]]] = {
     "png": (".chart.png", _png),
     "instructions": (".instructions.md", _instructions),
     "plan": (".plan.json", _plan),
+    "preview": (".preview.png", _preview),
     "needles": (".needles.png", _needles),
     "punchcard": (".punchcard.svg", _card("punchcard", text=False)),
     "punchcard-txt": (".punchcard.txt", _card("punchcard", text=True)),

@@ -290,3 +290,34 @@ def test_flip_turns_the_sheet_over_and_mirror_reflects_it():
     assert flipped.stitches[0, 19] == "r" and mirrored.stitches[0, 19] == "l"
     with pytest.raises(origaknit.OrigaknitError):
         origaknit.compile(square(*base), "2x2", flip=True, mirror=True)
+
+
+def tube(*creases):
+    from origaknit.model import CreasePattern
+
+    edges = [(0, 0, 100, 0, "B"), (100, 0, 100, 100, "J"), (100, 100, 0, 100, "B"),
+             (0, 100, 0, 0, "J")]
+    allc = edges + list(creases)
+    return CreasePattern.from_segments([c[:4] for c in allc], [c[4] for c in allc],
+                                       sources=[f"e{i}" for i in range(len(allc))])
+
+
+def test_seam_creases_that_line_up_are_quiet_and_those_that_miss_warn():
+    lined = origaknit.compile(tube((0, 30, 100, 30, "M"), (0, 70, 50, 50, "V"),
+                                   (50, 50, 100, 70, "V")), "2x2")
+    assert not any("seam" in w for w in lined.warnings)
+    assert len(lined.joins) == 2
+    missed = origaknit.compile(tube((0, 30, 100, 33, "M")), "2x2")
+    (warning,) = [w for w in missed.warnings if "seam" in w]
+    assert "seam e1 / e3" in warning and "row 7" in warning and "row 8" in warning
+    uneven = origaknit.compile(tube((0, 30, 60, 30, "M")), "2x2")
+    assert any("0 crease(s) meet one side and 1 the other" in w for w in uneven.warnings)
+
+
+def test_parallel_creases_in_one_row_and_folds_on_the_edge_warn():
+    c = chart_of((0, 50, 100, 50, "M"), (0, 51, 100, 51, "V"), (100, 0, 100, 100, "M"))
+    assert any("same stitch column or row" in w and "crease 5 and crease 6" in w
+               for w in c.warnings)
+    assert any("along the sheet's edge" in w and "crease 7" in w for w in c.warnings)
+    quiet = chart_of((0, 50, 50, 50, "M"), (50, 50, 100, 50, "V"))  # end to end: fine
+    assert not any("same stitch" in w for w in quiet.warnings)

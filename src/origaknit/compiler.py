@@ -15,6 +15,7 @@ from .grid import Grid
 from .machine import load_machine
 from .model import CreasePattern
 from .rules import Rules, load_rules
+from .seams import check_seams
 from .sheet import Sheet, find_sheet
 from .stitching import stitch_layers
 
@@ -69,6 +70,7 @@ def compile(  # noqa: A001 - the library's verb; shadowing the builtin is delibe
         _check_fit(grid, sheet, gauge, machine)
         clock.lap("grid")
         layers = stitch_layers(pattern, sheet, grid, table, fusible=fusible)
+        seam_warnings = check_seams(pattern, grid)
         clock.lap("rules")
     except (PatternError, FitError) as exc:
         exc.source = exc.source or label
@@ -87,7 +89,8 @@ def compile(  # noqa: A001 - the library's verb; shadowing the builtin is delibe
         units=layers.units,
         joins=joins,
         sheet_mm=(sheet.width_mm, sheet.height_mm),
-        warnings=tuple(pattern.warnings) + sheet.warnings + layers.warnings,
+        warnings=tuple(pattern.warnings) + sheet.warnings + layers.warnings
+        + tuple(seam_warnings),
         crease_index=layers.crease_index,
         cleanup=report.lines(),
         crease_lines=tuple((c.x1 - sheet.xmin, c.y1 - sheet.ymin, c.x2 - sheet.xmin,

@@ -210,6 +210,8 @@ def stitch_layers(pattern: CreasePattern, sheet: Sheet, grid: Grid, rules: Rules
         warnings.append("the chart is 1 stitch wide: twists (2 stitches) left out")
 
     layers = _resolve(claims, grid, sheet, fusible, rules.wale_clearance)
+    warnings += _crowded(claims, pattern, fold_ids, orientation, W)
+    warnings += _on_the_edge(pattern, sheet, fold_ids, xy)
     kinds = ("purl", "tuck", "plain", C.LEFT_TWIST, C.RIGHT_TWIST)
     claimed = set(np.unique(np.concatenate([claims.get(k)[2] for k in kinds])).tolist())
     silent = [pattern.creases[i].describe() for i in fold_ids.tolist()
@@ -232,6 +234,63 @@ def stitch_layers(pattern: CreasePattern, sheet: Sheet, grid: Grid, rules: Rules
         warnings.append(f"{len(lost)} crease(s) lost every stitch (at intersections, or the "
                         f"chart is too small for their units) and stay knit: {names}")
     return Layers(layers[0], layers[1], layers[2], layers[3], tuple(warnings))
+
+
+def _crowded(claims: _Claims, pattern: CreasePattern, fold_ids: np.ndarray,
+             orientation: np.ndarray, width: int) -> list[str]:
+    """Parallel straight creases that fall in the same stitch column or row at this gauge:
+    they share stitches, so the fabric cannot fold on both."""
+    tr, tc, ti = claims.get("tuck")
+    parts = [claims.get("purl"), claims.get("plain"), (tr, tc, ti), (tr + 1, tc, ti)]
+    rows = np.concatenate([p[0] for p in parts])
+    cols = np.concatenate([p[1] for p in parts])
+    ids = np.concatenate([p[2] for p in parts])
+    if len(ids) == 0:
+        return []
+    cls = np.full(int(ids.max()) + 1, "", dtype="<U10")
+    cls[fold_ids] = orientation
+    straight = np.isin(cls[ids], ("horizontal", "vertical"))
+    span = int(ids.max()) + 1
+    keys = np.unique((rows[straight] * (width + 1) + cols[straight]) * span + ids[straight])
+    cell, owner = keys // span, keys % span
+    same_cell = np.flatnonzero(cell[1:] == cell[:-1])
+    a, b = owner[same_cell], owner[same_cell + 1]
+    parallel = cls[a] == cls[b]
+    crowded: set[tuple[int, int]] = set()
+    if parallel.any():
+        # pieces meeting end to end share one cell; creases lying side by side share many
+        found, counts = np.unique(np.stack([a[parallel], b[parallel]], axis=1), axis=0,
+                                  return_counts=True)
+        crowded = {(int(x), int(y)) for (x, y), n in zip(found.tolist(), counts.tolist(),
+                                                           strict=True) if n >= 2}
+    if not crowded:
+        return []
+    names = [f"{pattern.creases[a].source} and {pattern.creases[b].source}"
+             for a, b in sorted(crowded)]
+    listed = "; ".join(names[:4]) + (f"; and {len(names) - 4} more" if len(names) > 4 else "")
+    return [f"{len(names)} pair(s) of parallel creases fall in the same stitch column or row "
+            f"at this gauge and share stitches: {listed}"]
+
+
+def _on_the_edge(pattern: CreasePattern, sheet: Sheet, fold_ids: np.ndarray,
+                 xy: np.ndarray) -> list[str]:
+    """Folds drawn along the outline: the edge stitches cannot fold the fabric there."""
+    if len(fold_ids) == 0:
+        return []
+    import shapely
+
+    seg = xy[fold_ids] + np.array([sheet.xmin, sheet.ymin, sheet.xmin, sheet.ymin])
+    boundary = sheet.polygon.boundary  # type: ignore[attr-defined]
+    tol = 1e-6 * max(sheet.width_mm, sheet.height_mm)
+    samples = [seg[:, :2], (seg[:, :2] + seg[:, 2:]) / 2, seg[:, 2:]]
+    along = np.ones(len(fold_ids), dtype=bool)
+    for pts in samples:
+        along &= shapely.distance(boundary, shapely.points(pts)) <= tol
+    names = [pattern.creases[i].describe() for i in fold_ids[along].tolist()]
+    if not names:
+        return []
+    return [f"{len(names)} fold(s) run along the sheet's edge, where a stitch line cannot fold "
+            f"the fabric: {', '.join(names[:5])}" + (" ..." if len(names) > 5 else "")]
 
 
 def _up(mask: np.ndarray) -> np.ndarray:

@@ -247,10 +247,10 @@ def _crowded(claims: _Claims, pattern: CreasePattern, fold_ids: np.ndarray,
     ids = np.concatenate([p[2] for p in parts])
     if len(ids) == 0:
         return []
-    cls = np.full(int(ids.max()) + 1, "", dtype="<U10")
+    cls = np.full(len(pattern.creases), "", dtype="<U10")
     cls[fold_ids] = orientation
     straight = np.isin(cls[ids], ("horizontal", "vertical"))
-    span = int(ids.max()) + 1
+    span = len(pattern.creases)
     keys = np.unique((rows[straight] * (width + 1) + cols[straight]) * span + ids[straight])
     cell, owner = keys // span, keys % span
     same_cell = np.flatnonzero(cell[1:] == cell[:-1])

@@ -74,7 +74,7 @@ def test_serial_and_parallel_runs_write_identical_bytes(tmp_path):
     a, b = tmp_path / "a", tmp_path / "b"
     assert run("compile", PATTERNS, "-r", "-g", "3.2x4.1", "-o", a, "-j", "1").exit_code == 0
     assert run("compile", PATTERNS, "-r", "-g", "3.2x4.1", "-o", b, "-j", "2").exit_code == 0
-    assert files(a) == files(b) and len(files(a)) == 54
+    assert files(a) == files(b) and len(files(a)) == 66  # 22 patterns x 3 outputs
     for name in files(a):
         assert (a / name).read_bytes() == (b / name).read_bytes(), name
 
@@ -136,14 +136,14 @@ def test_missing_gauge_says_where_to_set_it(tmp_path):
 def golden(tmp_path):
     folder = tmp_path / "golden"
     result = run("check", folder, PATTERNS, "-r", "-g", "3.2x4.1", "--update")
-    assert result.exit_code == 0 and "18 updated" in result.output
+    assert result.exit_code == 0 and "22 updated" in result.output
     return folder
 
 
 def test_check_passes_on_fresh_goldens(golden):
     result = run("check", golden, PATTERNS, "-r", "-g", "3.2x4.1", "-q")
     assert result.exit_code == 0
-    assert result.output.strip() == "check: 18 same"
+    assert result.output.strip() == "check: 22 same"
 
 
 def test_check_catches_an_edited_golden_at_the_right_cell(golden, tmp_path):
@@ -161,7 +161,7 @@ def test_check_catches_an_edited_golden_at_the_right_cell(golden, tmp_path):
     assert "horizontal-mountain.svg: chart changed (1 cell)" in result.output
     assert "row 21, stitch 8, needle R9: knit -> purl" in result.output
     assert "changed cells by kind: knit -> purl: 1" in result.output
-    assert "17 same, 1 changed" in result.output
+    assert "21 same, 1 changed" in result.output
     picture = Image.open(out / "horizontal-mountain.diff.png")
     assert picture.size[0] > 100
     # --update then passes
@@ -181,7 +181,7 @@ def test_check_tells_missing_extra_and_failing(golden, tmp_path):
     assert "horizontal-mountain.svg: no longer compiles:" in out
     assert "new-pattern.svg: missing golden" in out
     assert "vertical-valley.chart.json: extra golden" in out
-    assert "1 same, 1 missing golden, 1 no longer compiles, 16 extra golden" in out
+    assert "1 same, 1 missing golden, 1 no longer compiles, 20 extra golden" in out
 
 
 def test_check_without_golden_folder_is_a_usage_error(tmp_path):

@@ -153,14 +153,25 @@ def _merge(pattern: CreasePattern) -> tuple[CreasePattern, int, int]:
         elif ux < 0:
             ux, uy = -ux, -uy
         keyed.append((math.atan2(uy, ux), -uy * c.x1 + ux * c.y1, index, ux, uy))
+    # cluster by direction first (chained within the tolerance), then, within a direction,
+    # by offset: sorting on both at once would let a parallel line slip between two pieces
+    # of one line whose angles differ by float noise
     keyed.sort()
-    groups: list[list[tuple[float, float, int, float, float]]] = []
+    directions: list[list[tuple[float, float, int, float, float]]] = []
     for item in keyed:
-        if groups and abs(item[0] - groups[-1][0][0]) <= ANGLE_TOLERANCE \
-                and abs(item[1] - groups[-1][0][1]) <= tol:
-            groups[-1].append(item)
+        if directions and item[0] - directions[-1][-1][0] <= ANGLE_TOLERANCE:
+            directions[-1].append(item)
         else:
-            groups.append([item])
+            directions.append([item])
+    groups: list[list[tuple[float, float, int, float, float]]] = []
+    for bundle in directions:
+        bundle.sort(key=lambda k: (k[1], k[2]))
+        start = len(groups)
+        for item in bundle:
+            if len(groups) > start and item[1] - groups[-1][-1][1] <= tol:
+                groups[-1].append(item)
+            else:
+                groups.append([item])
     merged: list[tuple[int, Crease]] = []
     warnings = list(pattern.warnings)
     pieces = into = 0

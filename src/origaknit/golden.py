@@ -91,8 +91,11 @@ def compare(was: Chart, now: Chart) -> ChartDiff:
                      "(stitches x rows)")
     if was.gauge != now.gauge:
         notes.append(f"gauge {was.gauge} -> {now.gauge}")
-    if was.joins != now.joins:
-        notes.append(f"joins changed ({len(was.joins)} -> {len(now.joins)})")
+    from .chart import _join_key
+
+    if _join_key(was) != _join_key(now):
+        notes.append(f"joins changed ({len(was.joins)} -> {len(now.joins)} join edges, or "
+                     "their positions)")
     h, w = min(was.height, now.height), min(was.width, now.width)
     changed = np.ones((now.height, now.width), dtype=bool)
     overlap = np.zeros((h, w), dtype=bool)

@@ -24,40 +24,39 @@ def _oriented(c: Crease) -> tuple[tuple[float, float], tuple[float, float]]:
     return (a, b) if (a[1], a[0]) <= (b[1], b[0]) else (b, a)
 
 
+def _alike(a: Crease, b: Crease) -> bool:
+    da = abs(_angle(a) - _angle(b))
+    return (min(da, 180 - da) <= ANGLE_TOLERANCE_DEG
+            and abs(a.length - b.length) <= LENGTH_TOLERANCE * max(a.length, b.length))
+
+
 def seam_pairs(joins: list[Crease]) -> list[tuple[Crease, Crease]]:
-    """Join edges paired as seams: equal length and parallel; each edge in one pair."""
-    pairs, used = [], set()
-    for i, a in enumerate(joins):
-        if i in used:
-            continue
-        for j in range(i + 1, len(joins)):
-            b = joins[j]
-            if j in used:
-                continue
-            da = abs(_angle(a) - _angle(b))
-            if min(da, 180 - da) > ANGLE_TOLERANCE_DEG:
-                continue
-            if abs(a.length - b.length) > LENGTH_TOLERANCE * max(a.length, b.length):
-                continue
-            pairs.append((a, b))
-            used.update((i, j))
-            break
-    return pairs
+    """Join edges paired as seams: equal length and parallel, and only where that pairing is
+    unambiguous (each edge has exactly one such partner); other joins are not guessed at."""
+    partners = [[j for j, b in enumerate(joins) if j != i and _alike(a, b)]
+                for i, a in enumerate(joins)]
+    return [(joins[i], joins[p[0]]) for i, p in enumerate(partners)
+            if len(p) == 1 and partners[p[0]] == [i] and i < p[0]]
 
 
 def _crossings(edge: Crease, folds: list[Crease], tol: float) -> list[float]:
-    """Distances (mm, from the edge's lower end) where fold creases end on the edge."""
+    """Distinct distances (mm, from the edge's lower end) where fold creases end on the edge,
+    leaving out its two ends (corners, where another seam or the outline takes over)."""
     (ax, ay), (bx, by) = _oriented(edge)
     length = math.hypot(bx - ax, by - ay)
     ux, uy = (bx - ax) / length, (by - ay) / length
-    out = []
+    out: list[float] = []
     for c in folds:
         for px, py in ((c.x1, c.y1), (c.x2, c.y2)):
             rx, ry = px - ax, py - ay
             along = rx * ux + ry * uy
-            if abs(rx * uy - ry * ux) <= tol and -tol <= along <= length + tol:
+            if abs(rx * uy - ry * ux) <= tol and tol < along < length - tol:
                 out.append(along)
-    return sorted(out)
+    distinct: list[float] = []
+    for value in sorted(out):
+        if not distinct or value - distinct[-1] > tol:
+            distinct.append(value)
+    return distinct
 
 
 def check_seams(pattern: CreasePattern, grid: Grid) -> list[str]:

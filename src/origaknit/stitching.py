@@ -14,7 +14,7 @@ import numpy as np
 
 from . import chart as C
 from .grid import Grid
-from .model import CreasePattern
+from .model import Crease, CreasePattern
 from .rules import Rules
 from .sheet import Sheet, cell_mask
 
@@ -262,7 +262,8 @@ def _crowded(claims: _Claims, pattern: CreasePattern, fold_ids: np.ndarray,
         found, counts = np.unique(np.stack([a[parallel], b[parallel]], axis=1), axis=0,
                                   return_counts=True)
         crowded = {(int(x), int(y)) for (x, y), n in zip(found.tolist(), counts.tolist(),
-                                                           strict=True) if n >= 2}
+                                                           strict=True)
+                   if n >= 2 and not _touching(pattern.creases[x], pattern.creases[y])}
     if not crowded:
         return []
     names = [f"{pattern.creases[a].source} and {pattern.creases[b].source}"
@@ -270,6 +271,13 @@ def _crowded(claims: _Claims, pattern: CreasePattern, fold_ids: np.ndarray,
     listed = "; ".join(names[:4]) + (f"; and {len(names) - 4} more" if len(names) > 4 else "")
     return [f"{len(names)} pair(s) of parallel creases fall in the same stitch column or row "
             f"at this gauge and share stitches: {listed}"]
+
+
+def _touching(a: Crease, b: Crease) -> bool:
+    """Creases meeting at a vertex (a zig-zag's two segments) share cells there by nature."""
+    tol = 1e-6 * max(a.length, b.length)
+    return any(abs(p[0] - q[0]) <= tol and abs(p[1] - q[1]) <= tol
+               for p in ((a.x1, a.y1), (a.x2, a.y2)) for q in ((b.x1, b.y1), (b.x2, b.y2)))
 
 
 def _on_the_edge(pattern: CreasePattern, sheet: Sheet, fold_ids: np.ndarray,

@@ -191,7 +191,8 @@ def _workers(jobs: int | None) -> int:
     return jobs or default_workers()
 
 
-@main.command("compile", context_settings=CONTEXT)
+@main.command("compile", context_settings=CONTEXT,
+              short_help="Compile patterns into knit charts (and machine plans).")
 @click.argument("patterns", nargs=-1, required=True, metavar="PATTERN...")
 @compile_options
 @click.option("-o", "--output-dir", default=".", show_default=True, metavar="DIR",
@@ -296,7 +297,8 @@ def _table(results: list[Any], planned: int) -> str:
     return "\n".join(lines + [tail])
 
 
-@main.command("check", context_settings=CONTEXT)
+@main.command("check", context_settings=CONTEXT,
+              short_help="Compare compiled charts with golden charts (for CI).")
 @click.argument("golden_dir", metavar="GOLDEN_DIR")
 @click.argument("patterns", nargs=-1, metavar="[PATTERNS]...")
 @compile_options
@@ -360,7 +362,8 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
     sys.exit(1 if bad else 0)
 
 
-@main.command("diff", context_settings=CONTEXT)
+@main.command("diff", context_settings=CONTEXT,
+              short_help="Report the cells that differ between two charts.")
 @click.argument("was", metavar="A.chart.json")
 @click.argument("now", metavar="B.chart.json")
 @click.option("--png", "png_path", metavar="FILE", help="Also write the changed cells as a PNG.")
@@ -403,7 +406,8 @@ def _pattern_options(command: Callable[..., Any]) -> Callable[..., Any]:
     return command
 
 
-@main.command("info", context_settings=CONTEXT)
+@main.command("info", context_settings=CONTEXT,
+              short_help="Show what was read from a pattern file.")
 @_pattern_options
 def info_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float | None,
                  scale: float | None, convention: str, machine: str, as_json: bool) -> None:
@@ -434,7 +438,8 @@ def info_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
     sys.exit(1 if failed else 0)
 
 
-@main.command("lint", context_settings=CONTEXT)
+@main.command("lint", context_settings=CONTEXT,
+              short_help="Check a pattern before knitting it.")
 @_pattern_options
 def lint_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float | None,
                  scale: float | None, convention: str, machine: str, as_json: bool) -> None:
@@ -479,7 +484,8 @@ def lint_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
 
 
 @main.command("generate", context_settings={**CONTEXT, "ignore_unknown_options": True,
-                                             "allow_extra_args": True})
+                                             "allow_extra_args": True},
+              short_help="Generate Miura-ori, Yoshimura, Kresling, kaleidocycle ...")
 @click.argument("kind", required=False, metavar="KIND")
 @click.option("-o", "--output", metavar="FILE.svg|FILE.fold",
               help="Where to write the crease pattern (the suffix picks the format).")
@@ -546,7 +552,8 @@ def generate_command(ctx: click.Context, kind: str | None, output: str | None,
     click.echo(f"{output}: {kind}, {xmax - xmin:.1f} x {ymax - ymin:.1f} mm, {listed}")
 
 
-@main.command("config", context_settings=CONTEXT)
+@main.command("config", context_settings=CONTEXT,
+              short_help="Show the effective settings for a pattern, and whence.")
 @click.argument("patterns", nargs=-1, required=True, metavar="PATTERN...")
 @compile_options
 def config_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bool,

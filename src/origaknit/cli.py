@@ -145,7 +145,7 @@ def _jobs(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bo
     except (OrigaknitError, click.UsageError) as exc:
         _fail(exc if isinstance(exc, OrigaknitError) else _usage(exc))
     if not jobs:
-        _fail(_usage(click.UsageError("no pattern files (.svg, .fold) found")))
+        _fail(_usage(click.UsageError("no pattern files (.svg, .fold, .cp, .opx) found")))
     return jobs
 
 
@@ -204,7 +204,7 @@ def _workers(jobs: int | None) -> int:
 def compile_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bool,
                     no_project: bool, output_dir: str, jobs: int | None, fail_fast: bool,
                     quiet: bool, verbose: bool) -> None:
-    """Compile each PATTERN (.svg or .fold file, folder, or glob) into a knit chart.
+    """Compile each PATTERN (.svg, .fold, .cp or .opx file, folder, or glob) into a chart.
 
     Example: origaknit compile patterns/preliminary-base.svg --gauge 3.2x4.1 -o out
     """

@@ -126,7 +126,8 @@ def _sized(pattern: CreasePattern, width_mm: float | None,
             raise UsageError(f"{label} must be a positive number, got {value}")
     if not pattern.physical and width_mm is None and scale is None:
         raise PatternError(
-            "the file has no physical units (frame_unit is 'unit' or missing); size it with "
+            "the file has no physical units (a FOLD frame_unit of 'unit' or none; ORIPA files "
+            "have none); size it with "
             "--width-mm W (sheet width in mm) or --scale MM (millimetres per file unit)"
         )
     if scale is not None:

@@ -72,6 +72,8 @@ OPTIONS: dict[str, tuple[Callable[[Any], Any], Any]] = {
     "selection-mirror": (_flag, False),
 }
 _PATH_OPTIONS = ("rules",)
+#: options naming a shipped profile, or a user's YAML file (a path relative to the project)
+_FILE_OR_NAME = ("convention", "machine")
 
 
 @dataclass(frozen=True)
@@ -175,7 +177,8 @@ def settings_for(pattern: Path, cli: Mapping[str, Any], *, use_project: bool = T
                 layers.append((options, f"{project.path} (patterns: {key})"))
         for options, origin in layers:
             for key, value in options.items():
-                if key in _PATH_OPTIONS:
+                if key in _PATH_OPTIONS or (key in _FILE_OR_NAME
+                                            and str(value).endswith((".yaml", ".yml"))):
                     value = str(project.folder / value)
                 values[key] = value
                 origins[key] = origin

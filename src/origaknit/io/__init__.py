@@ -1,4 +1,10 @@
-"""Readers: each turns one file format into a :class:`~origaknit.model.CreasePattern`."""
+"""Readers: each turns one file format into a :class:`~origaknit.model.CreasePattern`.
+
+The reader is chosen by file extension; a reader may look at the content too (a ``.cp`` file
+holding JSON is an old Crease Pattern Editor file, read as FOLD). Every reader raises only
+:class:`~origaknit.errors.PatternError` for a file it cannot read, and checks the limits of
+:mod:`.limits` before heavy work.
+"""
 
 from __future__ import annotations
 
@@ -6,12 +12,18 @@ from pathlib import Path
 
 from ..errors import PatternError
 from ..model import CreasePattern
+from .limits import check_size
 
-READERS = {".svg": "svg", ".fold": "fold"}
+#: extension -> reader name (the ``batch`` module finds pattern files by these keys)
+READERS = {".svg": "svg", ".fold": "fold", ".cp": "cp", ".opx": "opx"}
 
 
 def read_pattern(path: str | Path, *, convention: str = "origaknit") -> CreasePattern:
-    """Read a crease pattern, choosing the reader by file extension."""
+    """Read a crease pattern, choosing the reader by file extension.
+
+    ``convention`` (a preset name or a colour map ``.yaml`` path) applies to SVG only; the
+    other formats carry their assignments as data.
+    """
     path = Path(path)
     kind = READERS.get(path.suffix.lower())
     if kind is None:
@@ -20,6 +32,7 @@ def read_pattern(path: str | Path, *, convention: str = "origaknit") -> CreasePa
             f"unknown file type {path.suffix or '(none)'!r}; origaknit reads {known}",
             source=str(path))
     try:
+        check_size(path.stat().st_size)
         data = path.read_bytes()
     except FileNotFoundError:
         raise PatternError("no such file", source=str(path)) from None
@@ -27,14 +40,23 @@ def read_pattern(path: str | Path, *, convention: str = "origaknit") -> CreasePa
         raise PatternError("is a directory, not a pattern file", source=str(path)) from None
     except OSError as exc:
         raise PatternError(f"cannot read: {exc.strerror}", source=str(path)) from None
+    except PatternError as exc:
+        exc.source = str(path)
+        raise
     try:
         if kind == "svg":
             from .svg import parse_svg
 
             return parse_svg(data, name=path.name, convention=convention)
-        from .fold import parse_fold
+        if kind == "fold":
+            from .fold import parse_fold
 
-        return parse_fold(data, name=path.name)
+            return parse_fold(data, name=path.name)
+        from .oripa import parse_cp, parse_opx
+
+        if kind == "cp":
+            return parse_cp(data, name=path.name)
+        return parse_opx(data, name=path.name)
     except PatternError as exc:
         if exc.source is None:
             exc.source = str(path)

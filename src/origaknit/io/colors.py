@@ -1,27 +1,68 @@
-"""Stroke colours -> crease assignments, by a named convention loaded from package data."""
+"""Stroke colours (or dash patterns) -> crease assignments, by a named or user convention.
+
+Each drawing tool has its own palette, so the palette is data: ``data/conventions.yaml`` holds
+the named presets; ``--convention FILE.yaml`` reads a user preset of the same structure (a
+single entry, optionally ``extends: <preset>`` to add colours to a shipped one).
+"""
 
 from __future__ import annotations
 
+import colorsys
+import math
 import re
 from dataclasses import dataclass
 from functools import cache, lru_cache
 from importlib import resources
+from pathlib import Path
+from typing import Any
 
 import yaml
 
-from ..errors import PatternError, UsageError
+from ..errors import UsageError
 from ..model import ASSIGNMENTS
 
 RGB = tuple[int, int, int]
 
 _HEX = re.compile(r"^#([0-9a-fA-F]{3,4}|[0-9a-fA-F]{6}|[0-9a-fA-F]{8})$")
-_RGB_FUNC = re.compile(r"^rgba?\(\s*([^)]*)\)$", re.IGNORECASE)
+_FUNC = re.compile(r"^(rgba?|hsla?)\(\s*([^)]*)\)$", re.IGNORECASE)
+
+#: How a convention takes the fold angle from a stroke: only ``stroke-opacity`` (origaknit),
+#: ``opacity`` x ``stroke-opacity`` (Origami Simulator's importer), or not at all.
+FOLD_ANGLE_SOURCES = ("stroke-opacity", "opacity", "none")
+#: RGB distance within which a colour matches, when a user file gives none (as the presets).
+DEFAULT_TOLERANCE = 40
+#: Keys a convention entry may have.
+_KEYS = {"description", "tolerance", "colors", "otherwise", "fold_angle", "dashes", "outline",
+         "extends"}
+
+
+def _channel(part: str) -> float:
+    value = float(part[:-1]) * 2.55 if part.endswith("%") else float(part)
+    if not math.isfinite(value):
+        raise ValueError(part)
+    return min(255.0, max(0.0, value))
+
+
+def _hsl(parts: list[str]) -> RGB:
+    hue = parts[0].lower()
+    for unit, factor in (("deg", 1.0), ("grad", 0.9), ("rad", 180 / math.pi), ("turn", 360.0)):
+        if hue.endswith(unit):
+            hue_deg = float(hue[: -len(unit)]) * factor
+            break
+    else:
+        hue_deg = float(hue)
+    sat, light = (float(p.rstrip("%")) / 100.0 for p in parts[1:3])
+    if not all(math.isfinite(v) for v in (hue_deg, sat, light)):
+        raise ValueError(parts)
+    r, g, b = colorsys.hls_to_rgb((hue_deg % 360.0) / 360.0, min(1.0, max(0.0, light)),
+                                  min(1.0, max(0.0, sat)))
+    return (round(r * 255), round(g * 255), round(b * 255))
 
 
 def parse_color(text: str) -> RGB | None:
-    """Parse an SVG/CSS colour; ``None`` for ``none``/``transparent``.
+    """Parse an SVG/CSS colour (hex, ``rgb()``/``rgba()``, ``hsl()``/``hsla()``, a CSS name).
 
-    Raises ``ValueError`` for text that is not a colour at all.
+    ``None`` for ``none``/``transparent``; ``ValueError`` for text that is not a colour.
     """
     value = text.strip()
     low = value.lower()
@@ -33,25 +74,23 @@ def parse_color(text: str) -> RGB | None:
         if len(digits) in (3, 4):
             return tuple(int(d * 2, 16) for d in digits[:3])  # type: ignore[return-value]
         return tuple(int(digits[i : i + 2], 16) for i in (0, 2, 4))  # type: ignore[return-value]
-    match = _RGB_FUNC.match(value)
+    match = _FUNC.match(value)
     if match:
-        parts = [p for p in re.split(r"[\s,/]+", match.group(1).strip()) if p]
+        parts = [p for p in re.split(r"[\s,/]+", match.group(2).strip()) if p]
         if len(parts) not in (3, 4):
             raise ValueError(f"not a colour: {text!r}")
-        channels = []
-        for part in parts[:3]:
-            if part.endswith("%"):
-                channels.append(round(float(part[:-1]) * 2.55))
-            else:
-                channels.append(round(float(part)))
-        return tuple(min(255, max(0, c)) for c in channels)  # type: ignore[return-value]
+        try:
+            if match.group(1).lower().startswith("hsl"):
+                return _hsl(parts)
+            return tuple(round(_channel(p)) for p in parts[:3])  # type: ignore[return-value]
+        except (ValueError, OverflowError):
+            raise ValueError(f"not a colour: {text!r}") from None
     from PIL import ImageColor
 
-    try:
-        rgb = ImageColor.getrgb(low)
-    except ValueError:
-        raise ValueError(f"not a colour: {text!r}") from None
-    return tuple(rgb[:3])  # type: ignore[return-value]
+    named = ImageColor.colormap.get(low)
+    if not isinstance(named, str):
+        raise ValueError(f"not a colour: {text!r}")
+    return parse_color(named)
 
 
 def format_color(rgb: RGB) -> str:
@@ -60,12 +99,23 @@ def format_color(rgb: RGB) -> str:
 
 @dataclass(frozen=True)
 class Convention:
-    """A named colour map; ``assign`` answers the assignment for a stroke colour or None."""
+    """A colour map (or, with ``dashes``, a dash-pattern map) from strokes to assignments.
+
+    ``otherwise`` is the assignment of a colour that matches nothing (None: such colours are
+    an error, listed once each). ``dashes`` = (solid, dashed) assignments replace colours
+    altogether; ``outline == "bounding-box"`` then makes solid strokes that lie along the
+    drawing's bounding box the border, because a printed diagram draws its outline like any
+    other solid line.
+    """
 
     name: str
     description: str
     tolerance: float
     colors: tuple[tuple[RGB, str], ...]
+    otherwise: str | None = None
+    fold_angle: str = "stroke-opacity"
+    dashes: tuple[str, str] | None = None
+    outline: str | None = None
 
     def assign(self, rgb: RGB) -> str | None:
         return _nearest(self, rgb)
@@ -76,10 +126,14 @@ class Convention:
             dist = sum((a - b) ** 2 for a, b in zip(rgb, ref, strict=False)) ** 0.5
             if dist <= self.tolerance and (best is None or dist < best[0]):
                 best = (dist, letter)
-        return best[1] if best else None
+        return best[1] if best else self.otherwise
 
     def describe(self) -> str:
+        if self.dashes is not None:
+            return f"solid={self.dashes[0]}, dashed={self.dashes[1]}"
         parts = [f"{format_color(rgb)}={letter}" for rgb, letter in self.colors]
+        if self.otherwise:
+            parts.append(f"any other colour={self.otherwise}")
         return ", ".join(parts)
 
 
@@ -90,22 +144,132 @@ def _nearest(convention: Convention, rgb: RGB) -> str | None:
 
 
 @cache
-def load_convention(name: str) -> Convention:
+def _builtin_table() -> dict[str, Any]:
     text = resources.files("origaknit").joinpath("data/conventions.yaml").read_text("utf-8")
-    table = yaml.safe_load(text)
+    return yaml.safe_load(text)
+
+
+def known_conventions() -> list[str]:
+    return sorted(_builtin_table())
+
+
+def _is_path(key: str) -> bool:
+    return key.lower().endswith((".yaml", ".yml")) or "/" in key or "\\" in key
+
+
+def load_convention(key: str) -> Convention:
+    """A shipped preset by name, or a user preset from a ``.yaml`` file path."""
+    if not isinstance(key, str) or not key:
+        raise UsageError(f"a convention is a preset name or a .yaml file, not {key!r}")
+    if _is_path(key):
+        path = Path(key)
+        try:
+            stat = path.stat()
+        except OSError as exc:
+            raise UsageError(f"cannot read convention file: {exc.strerror}", source=key) from None
+        return _user_convention(str(path.resolve()), key, stat.st_mtime_ns, stat.st_size)
+    return _builtin(key)
+
+
+@cache
+def _builtin(name: str) -> Convention:
+    table = _builtin_table()
     if name not in table:
         raise UsageError(
-            f"unknown convention {name!r}; known: {', '.join(sorted(table))}"
+            f"unknown convention {name!r}; known: {', '.join(sorted(table))} "
+            "(or a colour map .yaml file)"
         )
-    entry = table[name]
+    return _build(name, table[name], where=f"convention {name}")
+
+
+@lru_cache(maxsize=32)
+def _user_convention(resolved: str, shown: str, mtime_ns: int, size: int) -> Convention:
+    """Cached per file version (path, mtime, size): an edited file is read again."""
+    try:
+        entry = yaml.safe_load(Path(resolved).read_text("utf-8"))
+    except (OSError, UnicodeDecodeError) as exc:
+        raise UsageError(f"cannot read convention file: {exc}", source=shown) from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        at = f" at line {mark.line + 1}" if mark else ""
+        raise UsageError(f"malformed YAML{at}", source=shown) from None
+    if isinstance(entry, dict) and len(entry) == 1 and not (_KEYS & set(entry)):
+        (inner,) = entry.values()
+        if isinstance(inner, dict) and _KEYS & set(inner):
+            entry = inner  # the shipped file's layout, {name: {colors: ...}}, one entry
+    if not isinstance(entry, dict):
+        raise UsageError("a convention file must be a YAML mapping (description, tolerance, "
+                         "colors, ...)", source=shown)
+    return _build(Path(shown).name, entry, where=shown)
+
+
+def _build(name: str, entry: Any, *, where: str) -> Convention:
+    def fail(message: str) -> UsageError:
+        return UsageError(message, source=where)
+
+    if not isinstance(entry, dict):
+        raise fail("a convention must be a mapping")
+    unknown = sorted(str(k) for k in entry if k not in _KEYS)
+    if unknown:
+        raise fail(f"unknown key(s) {', '.join(unknown)}; a convention has "
+                   f"{', '.join(sorted(_KEYS))}")
+    base: Convention | None = None
+    if entry.get("extends") is not None:
+        parent = entry["extends"]
+        if not isinstance(parent, str) or parent not in _builtin_table():
+            raise fail(f"extends {parent!r} is not a shipped convention "
+                       f"({', '.join(known_conventions())})")
+        base = _builtin(parent)
+
+    def letter(value: Any, key: str) -> str:
+        text = str(value).upper() if isinstance(value, str) else None
+        if text not in ASSIGNMENTS:
+            raise fail(f"{key}: {value!r} is not an assignment ({' '.join(ASSIGNMENTS)})")
+        return text  # type: ignore[return-value]
+
+    tolerance = entry.get("tolerance", base.tolerance if base else DEFAULT_TOLERANCE)
+    if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float)) \
+            or not (math.isfinite(tolerance) and tolerance >= 0):
+        raise fail(f"tolerance must be a number >= 0 (RGB distance), got {tolerance!r}")
     colors: list[tuple[RGB, str]] = []
-    for letter, values in entry["colors"].items():
-        if letter not in ASSIGNMENTS:
-            raise PatternError(f"convention {name}: unknown assignment {letter!r}")
-        for value in values:
-            rgb = parse_color(str(value))
+    table = entry.get("colors") or {}
+    if not isinstance(table, dict):
+        raise fail("colors must map assignments to lists of colours (M: ['#ff0000'])")
+    for key, values in table.items():
+        assignment = letter(key, "colors")
+        for value in values if isinstance(values, list) else [values]:
+            try:
+                rgb = parse_color(str(value))
+            except ValueError:
+                rgb = None
             if rgb is None:
-                raise PatternError(f"convention {name}: colour {value!r} is not a colour")
-            colors.append((rgb, letter))
-    return Convention(name, str(entry.get("description", "")).strip(),
-                      float(entry.get("tolerance", 0)), tuple(colors))
+                raise fail(f"colors {assignment}: {value!r} is not a colour")
+            colors.append((rgb, assignment))
+    if base is not None:
+        # the user's colours win: drop the base colours they redefine (within the tolerance)
+        kept = [(rgb, a) for rgb, a in base.colors
+                if all(sum((p - q) ** 2 for p, q in zip(rgb, mine, strict=True)) ** 0.5
+                       > tolerance for mine, _ in colors)]
+        colors = colors + kept
+    otherwise = entry.get("otherwise", base.otherwise if base else None)
+    if otherwise is not None:
+        otherwise = letter(otherwise, "otherwise")
+    fold_angle = entry.get("fold_angle", base.fold_angle if base else "stroke-opacity")
+    if fold_angle not in FOLD_ANGLE_SOURCES:
+        raise fail(f"fold_angle must be one of {', '.join(FOLD_ANGLE_SOURCES)}, "
+                   f"got {fold_angle!r}")
+    dashes = entry.get("dashes", base.dashes if base else None)
+    if dashes is not None:
+        if isinstance(dashes, dict) and set(dashes) == {"solid", "dashed"}:
+            dashes = (letter(dashes["solid"], "dashes solid"),
+                      letter(dashes["dashed"], "dashes dashed"))
+        elif not isinstance(dashes, tuple):
+            raise fail("dashes must be {solid: M, dashed: V}")
+    outline = entry.get("outline", base.outline if base else None)
+    if outline not in (None, "bounding-box"):
+        raise fail(f"outline must be bounding-box (or left out), got {outline!r}")
+    if dashes is None and not colors and otherwise is None:
+        raise fail("a convention needs colors (or dashes)")
+    description = str(entry.get("description") or (base.description if base else "")).strip()
+    return Convention(name, description, float(tolerance), tuple(colors), otherwise,
+                      str(fold_angle), dashes, outline)

@@ -2,22 +2,25 @@
 
 SVG has y growing downward; the pattern model has y up, so the reader flips y and moves the
 drawing's lower-left corner to the origin. Lengths become millimetres through the root's
-width/height and viewBox (CSS units: 96 px per inch).
+width/height and viewBox (CSS units: 96 px per inch). Which stroke means which assignment is
+the convention's business (:mod:`.colors`): by colour, or by dash pattern for ``print``.
 """
 
 from __future__ import annotations
 
 import math
 import re
+import warnings as pywarnings
 from collections.abc import Iterator
 from dataclasses import dataclass
-from xml.etree.ElementTree import Element, ParseError
+from xml.etree.ElementTree import Element
 
 import numpy as np
 
 from ..errors import PatternError
 from ..model import ASSIGNMENTS, Crease, CreasePattern
 from .colors import Convention, format_color, load_convention, parse_color
+from .limits import MAX_DEPTH, MAX_ELEMENTS, check_segments, parse_xml
 
 MM_PER_UNIT = {
     "mm": 1.0,
@@ -32,6 +35,9 @@ MM_PER_UNIT = {
 _LENGTH = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-zA-Z%]*)\s*$")
 _NUMBERS = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 _TRANSFORM = re.compile(r"([a-zA-Z]+)\s*\(([^)]*)\)")
+_ARGUMENT = re.compile(r"([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-zA-Z%]*)")
+#: CSS angle units -> degrees (a bare number is degrees, as in the SVG attribute).
+_DEGREES_PER = {"": 1.0, "deg": 1.0, "grad": 0.9, "rad": 180.0 / math.pi, "turn": 360.0}
 
 #: Elements whose content is never drawn directly.
 _SKIP = {
@@ -41,7 +47,11 @@ _SKIP = {
 }
 _SHAPES = {"line", "polyline", "polygon", "rect", "path"}
 #: Inherited CSS properties the reader cares about.
-_INHERITED = ("stroke", "stroke-opacity", "visibility", "data-assignment", "color")
+_INHERITED = ("stroke", "stroke-opacity", "stroke-dasharray", "visibility", "data-assignment",
+              "color")
+#: Presentation attributes read from elements (the CSS cascade can override them).
+_PRESENTATION = ("stroke", "stroke-opacity", "stroke-dasharray", "opacity", "visibility",
+                 "display", "color")
 #: Curves are flattened until no chord strays more than this from the curve (mm).
 CURVE_TOLERANCE_MM = 0.1
 
@@ -82,41 +92,72 @@ def _numbers(text: str | None) -> list[float]:
     return [float(n) for n in _NUMBERS.findall(text or "")]
 
 
+def _arguments(args_text: str, angles: tuple[int, ...], text: str) -> list[float]:
+    """Numbers of one transform function; CSS units allowed (px and other lengths, angles)."""
+    out: list[float] = []
+    for index, (number, unit) in enumerate(_ARGUMENT.findall(args_text)):
+        value, unit = float(number), unit.lower()
+        if index in angles:
+            if unit not in _DEGREES_PER:
+                raise PatternError(f"unit {unit!r} in transform {text!r} is not an angle")
+            value *= _DEGREES_PER[unit]
+        elif unit:
+            if unit not in MM_PER_UNIT or unit == "%":
+                raise PatternError(f"unit {unit!r} in transform {text!r} is not supported")
+            value *= MM_PER_UNIT[unit] / MM_PER_UNIT["px"]
+        out.append(value)
+    return out
+
+
 def parse_transform(text: str | None) -> Affine:
-    """Parse an SVG ``transform`` attribute into a 3x3 affine matrix."""
+    """Parse an SVG ``transform`` attribute or CSS ``transform`` property into a 3x3 matrix.
+
+    SVG 2 made the attribute the CSS property, so both take CSS units (``10px``, ``45deg``,
+    ``0.5turn``) and the CSS functions (``translateX``, ``scaleY``, ``skew`` ...).
+    """
     matrix = np.eye(3)
-    if not text:
+    if not text or text.strip().lower() == "none":
         return matrix
     for name, args_text in _TRANSFORM.findall(text):
-        args = _numbers(args_text)
+        angles = {"rotate": (0,), "skewX": (0,), "skewY": (0,), "skew": (0, 1)}.get(name, ())
+        args = _arguments(args_text, angles, text)
         step = np.eye(3)
         try:
             if name == "matrix":
                 a, b, c, d, e, f = args
                 step = np.array([[a, c, e], [b, d, f], [0, 0, 1]])
             elif name == "translate":
-                tx, ty = (args + [0.0])[:2]
+                tx, ty = args if len(args) == 2 else (*args, 0.0)
                 step[0, 2], step[1, 2] = tx, ty
+            elif name in ("translateX", "translateY"):
+                (value,) = args
+                step[0 if name == "translateX" else 1, 2] = value
             elif name == "scale":
-                sx = args[0]
-                sy = args[1] if len(args) > 1 else sx
+                sx, sy = args if len(args) == 2 else (*args, *args)
                 step[0, 0], step[1, 1] = sx, sy
+            elif name in ("scaleX", "scaleY"):
+                (value,) = args
+                step[0 if name == "scaleX" else 1, 0 if name == "scaleX" else 1] = value
             elif name == "rotate":
+                if len(args) not in (1, 3):
+                    raise ValueError(name)
                 angle = math.radians(args[0])
                 cos, sin = math.cos(angle), math.sin(angle)
                 rot = np.array([[cos, -sin, 0], [sin, cos, 0], [0, 0, 1]])
-                if len(args) >= 3:
+                if len(args) == 3:
                     cx, cy = args[1], args[2]
                     step = _translate(cx, cy) @ rot @ _translate(-cx, -cy)
                 else:
                     step = rot
-            elif name == "skewX":
-                step[0, 1] = math.tan(math.radians(args[0]))
-            elif name == "skewY":
-                step[1, 0] = math.tan(math.radians(args[0]))
+            elif name in ("skewX", "skewY"):
+                (value,) = args
+                step[(0, 1) if name == "skewX" else (1, 0)] = math.tan(math.radians(value))
+            elif name == "skew":
+                ax, ay = args if len(args) == 2 else (*args, 0.0)
+                step[0, 1], step[1, 0] = math.tan(math.radians(ax)), math.tan(math.radians(ay))
             else:
                 raise PatternError(f"unknown transform {name!r} in {text!r}")
-        except (ValueError, IndexError):
+        except (ValueError, IndexError, OverflowError):
             raise PatternError(f"malformed transform {text!r}") from None
         matrix = matrix @ step
     return matrix
@@ -199,12 +240,18 @@ class _Context:
     counters: dict[str, int]
     use_depth: int = 0
     root: Element | None = None
+    #: nesting depth of the walk, <use> expansions included (the walk recurses)
+    depth: int = 0
+    #: elements visited, <use> expansions included (a <use> bomb multiplies them)
+    visited: int = 0
+    #: indices into ``creases`` of strokes assigned by being solid (``print``'s outline)
+    solid: list[int] | None = None
 
 
 def _element_style(elem: Element, rules: list[_Rule]) -> dict[str, str]:
     """Presentation attributes < stylesheet rules < ``style=""``, as CSS cascades them."""
     style: dict[str, str] = {}
-    for key in ("stroke", "stroke-opacity", "visibility", "display", "color"):
+    for key in _PRESENTATION:
         value = _attr(elem, key)
         if value is not None:
             style[key] = value.strip()
@@ -235,6 +282,7 @@ def _polylines(elem: Element, tag: str, name: str, ctx: _Context) -> Iterator[li
             yield [complex(x1, y1), complex(x2, y2)]
         elif tag in ("polyline", "polygon"):
             nums = _numbers(elem.get("points"))
+            check_segments(len(nums) // 2)
             pts = [complex(nums[i], nums[i + 1]) for i in range(0, len(nums) - 1, 2)]
             if tag == "polygon" and len(pts) > 2:
                 pts.append(pts[0])
@@ -255,13 +303,19 @@ def _path_polylines(d: str, name: str, ctx: _Context) -> Iterator[list[complex]]
     from svgpathtools import Line, parse_path
 
     try:
-        path = parse_path(d)
+        with pywarnings.catch_warnings():  # it warns (on stderr) of arcs it turns into lines
+            pywarnings.simplefilter("ignore")
+            path = parse_path(d)
     except Exception:  # svgpathtools raises bare errors on bad path data
         raise PatternError(f"{name}: cannot parse path data {d[:40]!r}") from None
+    check_segments(len(path))
     current: list[complex] = []
-    curved = 0
+    curved = points = 0
     for segment in path:
         start = segment.start
+        if not isinstance(start, complex) or not isinstance(segment.end, complex):
+            raise PatternError(f"{name}: malformed path data {d[:40]!r} (a segment without a "
+                               "start or end point)")
         if current and abs(current[-1] - start) > 1e-9:
             yield current
             current = []
@@ -271,10 +325,17 @@ def _path_polylines(d: str, name: str, ctx: _Context) -> Iterator[list[complex]]
             current.append(segment.end)
             continue
         curved += 1
-        length = segment.length(error=1e-4)
-        pieces = max(2, min(256, int(math.ceil(math.sqrt(length / CURVE_TOLERANCE_MM)))))
-        for k in range(1, pieces + 1):
-            current.append(segment.point(k / pieces))
+        try:
+            length = segment.length(error=1e-4)
+            pieces = max(2, min(256, int(math.ceil(math.sqrt(length / CURVE_TOLERANCE_MM)))))
+            points += pieces
+            check_segments(points)
+            current.extend(segment.point(k / pieces) for k in range(1, pieces + 1))
+        except PatternError:
+            raise
+        except Exception:  # degenerate arcs, NaN control points: svgpathtools raises anything
+            raise PatternError(f"{name}: cannot flatten curve {curved} (degenerate or not "
+                               "finite)") from None
     if current:
         yield current
     if curved:
@@ -288,12 +349,19 @@ def _walk(elem: Element, matrix: Affine, inherited: dict[str, str], ctx: _Contex
     tag = _local(elem.tag)
     if tag in _SKIP:
         return
+    ctx.visited += 1
+    if ctx.visited > MAX_ELEMENTS:
+        raise PatternError(f"the drawing expands to more than {MAX_ELEMENTS:,} elements "
+                           "(through <use> references); origaknit reads at most that many")
     style = dict(inherited)
     style.pop("display", None)
     style.update(_element_style(elem, ctx.rules))
     if style.get("display", "").lower() == "none":
         return
-    matrix = matrix @ parse_transform(elem.get("transform"))
+    # the CSS transform property (a <style> rule or style="") overrides the attribute
+    css_transform = style.pop("transform", None)
+    matrix = matrix @ parse_transform(
+        css_transform if css_transform is not None else elem.get("transform"))
     if tag == "use":
         _walk_use(elem, matrix, style, ctx)
         return
@@ -307,8 +375,22 @@ def _walk(elem: Element, matrix: Affine, inherited: dict[str, str], ctx: _Contex
     if tag == "svg" and elem is not ctx.root:
         matrix = matrix @ _viewport(elem)
     child_style = {k: v for k, v in style.items() if k in _INHERITED}
+    ctx.depth += 1
+    if ctx.depth > MAX_DEPTH:
+        raise PatternError(f"groups are nested more than {MAX_DEPTH} levels deep "
+                           "(<use> references included)")
     for child in elem:
         _walk(child, matrix, child_style, ctx)
+    ctx.depth -= 1
+
+
+def _number(elem: Element, name: str) -> float:
+    text = elem.get(name)
+    try:
+        value = float(_NUMBERS.findall(text)[0]) if text else 0.0
+    except IndexError:
+        raise PatternError(f"<{_local(elem.tag)}> {name}={text!r} is not a number") from None
+    return value
 
 
 def _walk_use(elem: Element, matrix: Affine, style: dict[str, str], ctx: _Context) -> None:
@@ -316,8 +398,12 @@ def _walk_use(elem: Element, matrix: Affine, style: dict[str, str], ctx: _Contex
     target = ctx.ids.get(href[1:]) if href.startswith("#") else None
     if target is None or ctx.use_depth > 20:
         return
-    x, y = float(elem.get("x") or 0), float(elem.get("y") or 0)
+    x, y = _number(elem, "x"), _number(elem, "y")
     ctx.use_depth += 1
+    ctx.depth += 1
+    if ctx.depth > MAX_DEPTH:
+        raise PatternError(f"groups are nested more than {MAX_DEPTH} levels deep "
+                           "(<use> references included)")
     inherited = {k: v for k, v in style.items() if k in _INHERITED}
     if _local(target.tag) == "symbol":
         for child in target:
@@ -325,12 +411,64 @@ def _walk_use(elem: Element, matrix: Affine, style: dict[str, str], ctx: _Contex
     else:
         _walk(target, matrix @ _translate(x, y), inherited, ctx)
     ctx.use_depth -= 1
+    ctx.depth -= 1
+
+
+def _unit_number(text: str | None) -> float | None:
+    """An opacity-like number (``0.5`` or ``50%``), or None when absent or unreadable."""
+    if text is None:
+        return None
+    text = text.strip()
+    try:
+        value = float(text[:-1]) / 100.0 if text.endswith("%") else float(text)
+    except ValueError:
+        return None
+    return min(1.0, max(0.0, value)) if math.isfinite(value) else None
+
+
+def _data_fold_angle(elem: Element) -> float | None:
+    """Rabbit Ear writes ``data-foldAngle``; attribute names are case-sensitive, tools are not."""
+    for key, value in elem.attrib.items():
+        if key.rsplit("}", 1)[-1].lower() == "data-foldangle":
+            try:
+                angle = float(value)
+            except ValueError:
+                return None
+            return max(-180.0, min(180.0, angle)) if math.isfinite(angle) else None
+    return None
+
+
+def _is_dashed(value: str | None) -> bool:
+    """A dash pattern other than ``none`` or all zeros (which the spec draws solid)."""
+    if value is None or value.strip().lower() in ("", "none"):
+        return False
+    return any(abs(v) > 0 for v in _numbers(value))
+
+
+def _fold_angle(elem: Element, assignment: str, style: dict[str, str],
+                convention: Convention) -> float | None:
+    if assignment not in ("M", "V"):
+        return None
+    sign = -1.0 if assignment == "M" else 1.0
+    given = _data_fold_angle(elem)
+    if given is not None:
+        return sign * abs(given)
+    if convention.fold_angle == "none":
+        return None
+    stroke_opacity = _unit_number(style.get("stroke-opacity"))
+    opacity = _unit_number(style.get("opacity")) if convention.fold_angle == "opacity" else None
+    if stroke_opacity is None and opacity is None:
+        return None
+    value = (1.0 if stroke_opacity is None else stroke_opacity) * \
+        (1.0 if opacity is None else opacity)
+    return 180.0 * value * sign
 
 
 def _shape(elem: Element, tag: str, matrix: Affine, style: dict[str, str], ctx: _Context) -> None:
     name = _name(elem, ctx)
     if style.get("visibility", "").lower() in ("hidden", "collapse"):
         return
+    convention = ctx.convention
     assignment = style.get("data-assignment")
     if assignment is not None:
         assignment = assignment.upper()
@@ -341,32 +479,39 @@ def _shape(elem: Element, tag: str, matrix: Affine, style: dict[str, str], ctx: 
     stroke_text = style.get("stroke")
     if stroke_text is not None and stroke_text.lower() == "currentcolor":
         stroke_text = style.get("color", "black")
+    by_solid = False
     if assignment is None:
         if stroke_text is None:
             return  # SVG's default stroke is none: not a drawn line
         try:
             rgb = parse_color(stroke_text)
-        except ValueError:
-            ctx.unknown.setdefault(stroke_text, []).append(name)
-            return
-        if rgb is None:
-            return
-        assignment = ctx.convention.assign(rgb)
+        except ValueError:  # url(#gradient), a typo ...: drawn, but of no colour we know
+            if convention.dashes is None and convention.otherwise is None:
+                ctx.unknown.setdefault(stroke_text, []).append(name)
+                return
+            rgb = None
+        else:
+            if rgb is None:
+                return  # stroke none or transparent: not drawn
+        if convention.dashes is not None:
+            dashed = _is_dashed(style.get("stroke-dasharray"))
+            assignment = convention.dashes[1] if dashed else convention.dashes[0]
+            by_solid = not dashed
+        elif rgb is None:
+            assignment = convention.otherwise
+        else:
+            assignment = convention.assign(rgb)
         if assignment is None:
-            ctx.unknown.setdefault(format_color(rgb), []).append(name)
+            ctx.unknown.setdefault(format_color(rgb) if rgb else stroke_text, []).append(name)
             return
-    fold_angle = None
-    opacity = style.get("stroke-opacity")
-    if opacity is not None and assignment in ("M", "V"):
-        try:
-            value = min(1.0, max(0.0, float(opacity)))
-            fold_angle = 180.0 * value * (-1.0 if assignment == "M" else 1.0)
-        except ValueError:
-            pass
+    fold_angle = _fold_angle(elem, assignment, style, convention)
     strokes = list(_polylines(elem, tag, name, ctx))
     segment_count = sum(max(0, len(p) - 1) for p in strokes)
+    check_segments(len(ctx.creases) + segment_count)
     index = 0
     for points in strokes:
+        if len(points) < 2:
+            continue  # points="" or a lone moveto: nothing drawn
         pts = np.array([[p.real, p.imag, 1.0] for p in points]).T
         xy = (matrix @ pts)[:2].T
         for k in range(len(xy) - 1):
@@ -377,6 +522,8 @@ def _shape(elem: Element, tag: str, matrix: Affine, style: dict[str, str], ctx: 
                 raise PatternError(f"{source}: coordinates are not finite numbers")
             if x1 == x2 and y1 == y2:
                 continue
+            if by_solid and ctx.solid is not None:
+                ctx.solid.append(len(ctx.creases))
             ctx.creases.append(Crease(x1, y1, x2, y2, assignment, source, fold_angle))
 
 
@@ -431,15 +578,7 @@ def _root_matrix(root: Element, warnings: list[str]) -> Affine:
 def parse_svg(data: bytes, *, name: str = "pattern.svg",
               convention: str = "origaknit") -> CreasePattern:
     """Parse SVG bytes into a crease pattern (mm, y up, lower-left at the origin)."""
-    import defusedxml.ElementTree as SafeET
-    from defusedxml import DefusedXmlException
-
-    try:
-        root = SafeET.fromstring(data)
-    except DefusedXmlException:
-        raise PatternError("XML entities and external references are refused") from None
-    except ParseError as exc:
-        raise PatternError(f"malformed SVG: {exc}") from None
+    root = parse_xml(data, "SVG")
     if _local(root.tag) != "svg":
         raise PatternError(f"not an SVG file (root element is <{_local(root.tag)}>)")
     style_text = "\n".join(
@@ -447,13 +586,16 @@ def parse_svg(data: bytes, *, name: str = "pattern.svg",
     )
     ids = {el.get("id"): el for el in root.iter() if el.get("id")}
     ignored: list[str] = []
-    ctx = _Context(load_convention(convention), parse_stylesheet(style_text, ignored), ids,
-                   [], {}, [], {}, root=root)
+    chosen = load_convention(convention)
+    ctx = _Context(chosen, parse_stylesheet(style_text, ignored), ids,
+                   [], {}, [], {}, root=root,
+                   solid=[] if chosen.outline == "bounding-box" else None)
     if ignored:
         ctx.warnings.append("style rules with selectors origaknit does not read were ignored: "
                             + ", ".join(dict.fromkeys(ignored)))
-    matrix = _root_matrix(root, ctx.warnings)
-    _walk(root, matrix, {}, ctx)
+    with np.errstate(all="ignore"):  # absurd sizes overflow: refused below as not finite
+        matrix = _root_matrix(root, ctx.warnings)
+        _walk(root, matrix, {}, ctx)
     if ctx.unknown:
         listed = "; ".join(
             f"{color} ({', '.join(names[:3])}{' ...' if len(names) > 3 else ''})"
@@ -461,11 +603,41 @@ def parse_svg(data: bytes, *, name: str = "pattern.svg",
         )
         raise PatternError(
             f"unknown stroke colour(s) {listed}; convention {ctx.convention.name} knows "
-            f"{ctx.convention.describe()} (or set data-assignment=\"M\" etc. on the element)"
+            f"{ctx.convention.describe()} (or set data-assignment=\"M\" etc. on the element, "
+            "or choose another --convention)"
         )
     if not ctx.creases:
         raise PatternError("no creases found (no stroked line, polyline, polygon, rect or path)")
+    if ctx.solid:
+        _outline_from_bounding_box(ctx)
+    if len(ctx.creases) > 4 and all(c.assignment == "B" for c in ctx.creases):
+        ctx.warnings.append(
+            f"all {len(ctx.creases)} strokes read as border (B) in convention "
+            f"{ctx.convention.name}, so nothing folds; if this is a printed diagram (one colour, "
+            "dashed valleys), use --convention print")
     return _to_y_up(ctx.creases, name, tuple(ctx.warnings))
+
+
+#: ``print``: a solid stroke this close (relative to the drawing's size) to a side of the
+#: bounding box lies along it. Scans are traced by hand or by tools, so not exactly.
+OUTLINE_TOLERANCE = 2e-3
+
+
+def _outline_from_bounding_box(ctx: _Context) -> None:
+    """``print``: solid strokes along the drawing's bounding box are the sheet's border."""
+    xy = np.array([(c.x1, c.y1, c.x2, c.y2) for c in ctx.creases])
+    xmin, xmax = xy[:, [0, 2]].min(), xy[:, [0, 2]].max()
+    ymin, ymax = xy[:, [1, 3]].min(), xy[:, [1, 3]].max()
+    tol = OUTLINE_TOLERANCE * max(xmax - xmin, ymax - ymin)
+    for index in ctx.solid or []:
+        c = ctx.creases[index]
+        on_side = any(
+            abs(a - side) <= tol and abs(b - side) <= tol
+            for a, b, side in ((c.x1, c.x2, xmin), (c.x1, c.x2, xmax),
+                               (c.y1, c.y2, ymin), (c.y1, c.y2, ymax))
+        )
+        if on_side:
+            ctx.creases[index] = Crease(c.x1, c.y1, c.x2, c.y2, "B", c.source, None)
 
 
 def _to_y_up(creases: list[Crease], name: str, warnings: tuple[str, ...]) -> CreasePattern:

@@ -28,7 +28,7 @@ def describe(path: str | Path, *, convention: str = "origaknit", gauge: str | No
     cleaned, report = clean(pattern)
     info: dict[str, Any] = {
         "file": str(path),
-        "format": FORMATS.get(path.suffix.lower(), path.suffix),
+        "format": _format(path),
         "convention": convention if path.suffix.lower() == ".svg" else None,
         "units": "mm" if pattern.physical else "none (size with --width-mm or --scale)",
     }
@@ -61,6 +61,14 @@ def describe(path: str | Path, *, convention: str = "origaknit", gauge: str | No
                              "needles": bed.needles}
     info["warnings"] = list(dict.fromkeys(warnings))
     return info
+
+
+def _format(path: Path) -> str:
+    if path.suffix.lower() == ".cp":
+        with path.open("rb") as handle:
+            if handle.read(256).lstrip().startswith(b"{"):
+                return "Crease Pattern Editor .cp (FOLD JSON)"
+    return FORMATS.get(path.suffix.lower(), path.suffix)
 
 
 def format_info(info: dict[str, Any]) -> str:

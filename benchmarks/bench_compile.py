@@ -12,7 +12,7 @@ vertical pleat lines drawn as one piece per band (these merge into one crease pe
 Each pipeline stage is timed on its own with ``time.perf_counter``, best and median of
 ``--repeat`` runs (default 5):
 
-* cleanup   ``origaknit.cleanup.merge_collinear``
+* cleanup   ``origaknit.cleanup.clean`` (snap, extend, drop, merge collinear pieces)
 * sheet     ``origaknit.sheet.find_sheet``
 * grid      ``origaknit.grid.Grid.over``
 * rules     ``origaknit.stitching.stitch_layers`` (table from ``origaknit.rules.load_rules()``,
@@ -58,7 +58,7 @@ from typing import Any
 import numpy as np
 
 import origaknit
-from origaknit.cleanup import merge_collinear
+from origaknit.cleanup import clean
 from origaknit.emit.png import render_png
 from origaknit.emit.text import render_text
 from origaknit.gauge import Gauge
@@ -202,7 +202,7 @@ def run(repeat: int) -> dict[str, Any]:
         return result
 
     # Stages, each fed with the previous stage's output.
-    merged = stage("cleanup (merge_collinear)", lambda: merge_collinear(pattern))
+    merged = stage("cleanup (clean)", lambda: clean(pattern)[0])
     sheet = stage("sheet (find_sheet)", lambda: find_sheet(merged))
     grid = stage("grid (Grid.over)", lambda: Grid.over(sheet, gauge))
     stage("rules table (load_rules)", load_rules)
@@ -210,7 +210,7 @@ def run(repeat: int) -> dict[str, Any]:
     chart = stage("chart assembly (compile on pattern)",
                   lambda: origaknit.compile(pattern, gauge=GAUGE))
     # What compile does beyond the stages above: gauge parse, machine check, Chart assembly.
-    parts = [stages[n] for n in ("cleanup (merge_collinear)", "sheet (find_sheet)",
+    parts = [stages[n] for n in ("cleanup (clean)", "sheet (find_sheet)",
                                  "grid (Grid.over)", "rules table (load_rules)",
                                  "rules (stitch_layers)")]
     whole = stages["chart assembly (compile on pattern)"]
@@ -318,7 +318,7 @@ def print_table(res: dict[str, Any]) -> None:
     print(f"sheet {res['sheet_mm'][0]:.1f} x {res['sheet_mm'][1]:.1f} mm at gauge "
           f"{res['gauge']}: chart {chart['stitches']} stitches x {chart['rows']} rows")
     print(f"creases: {built['total']} built ({built['inside']} inside the border), "
-          f"{merged['total']} after merge_collinear ({merged['inside']} inside); "
+          f"{merged['total']} after cleanup ({merged['inside']} inside); "
           f"SVG parse gives {res['creases']['parsed_from_svg']}")
     print(f"  after merge by assignment: {merged['by_assignment']}")
     print(f"  after merge by orientation: {merged['by_orientation']}")

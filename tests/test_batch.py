@@ -181,7 +181,8 @@ def test_check_tells_missing_extra_and_failing(golden, tmp_path):
     assert "horizontal-mountain.svg: no longer compiles:" in out
     assert "new-pattern.svg: missing golden" in out
     assert "vertical-valley.chart.json: extra golden" in out
-    assert "1 same, 1 missing golden, 1 no longer compiles, 20 extra golden" in out
+    # a check of one folder (not recursive) covers the golden folder's top level only
+    assert "1 same, 1 missing golden, 1 no longer compiles, 7 extra golden" in out
 
 
 def test_check_without_golden_folder_is_a_usage_error(tmp_path):
@@ -202,3 +203,24 @@ def test_diff_two_charts(golden, tmp_path):
     assert (tmp_path / "d.png").exists()
     result = run("diff", a, tmp_path / "missing.chart.json")
     assert result.exit_code == 1 and "missing.chart.json: no such file" in result.output
+
+
+def test_updating_part_of_a_library_keeps_the_other_goldens(golden):
+    before = sorted(p.name for p in golden.rglob("*.chart.json"))
+    result = run("check", golden, PATTERNS / "horizontal-valley.svg", "-g", "3.2x4.1", "--update")
+    assert result.exit_code == 0
+    assert sorted(p.name for p in golden.rglob("*.chart.json")) == before
+    one = run("check", golden, PATTERNS / "horizontal-valley.svg", "-g", "3.2x4.1")
+    assert one.exit_code == 0 and "extra" not in one.output
+
+
+def test_prune_removes_extra_goldens_and_skips_folders(golden, tmp_path):
+    (golden / "odd.chart.json").mkdir()
+    (golden / "stale.chart.json").write_text("{}")
+    keep = run("check", golden, PATTERNS, "-r", "-g", "3.2x4.1", "--update")
+    assert keep.exit_code == 0 and "stale.chart.json: extra golden" in keep.output
+    assert (golden / "stale.chart.json").exists()
+    pruned = run("check", golden, PATTERNS, "-r", "-g", "3.2x4.1", "--update", "--prune")
+    assert pruned.exit_code == 0 and "stale.chart.json: removed" in pruned.output
+    assert not (golden / "stale.chart.json").exists() and (golden / "odd.chart.json").is_dir()
+    assert run("check", golden, PATTERNS, "-g", "3.2x4.1", "--prune").exit_code == 2

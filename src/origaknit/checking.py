@@ -70,12 +70,19 @@ class CheckWork:
         return result
 
 
-def extra_goldens(golden_dir: Path, jobs: list[Job], *, remove: bool = False) -> list[Path]:
-    """Golden charts that no job compiles to (removed when updating)."""
+def extra_goldens(golden_dir: Path, jobs: list[Job], *, recursive: bool,
+                  remove: bool = False) -> list[Path]:
+    """Golden charts in the folder a check covers that no job compiles to.
+
+    Only a check over whole pattern folders covers the golden folder (its top level, or its
+    tree with ``recursive``); checking single files leaves other goldens alone. ``remove``
+    (``--update --prune``) deletes the extra ones; only files are ever touched.
+    """
     if not golden_dir.is_dir():
         return []
     expected = {golden_path(golden_dir, job).resolve() for job in jobs}
-    extra = sorted(p for p in golden_dir.rglob("*.chart.json") if p.resolve() not in expected)
+    found = golden_dir.rglob("*.chart.json") if recursive else golden_dir.glob("*.chart.json")
+    extra = sorted(p for p in found if p.is_file() and p.resolve() not in expected)
     if remove:
         for path in extra:
             path.unlink()

@@ -305,11 +305,13 @@ def _table(results: list[Any], planned: int) -> str:
 @click.option("-o", "--output-dir", default=".", show_default=True, metavar="DIR",
               help="Folder for <stem>.diff.png files of changed charts.")
 @click.option("--update", is_flag=True, help="Rewrite the golden charts from this compile.")
+@click.option("--prune", is_flag=True,
+              help="With --update: delete goldens that no pattern compiles to any more.")
 @click.option("-j", "--jobs", type=int, metavar="N", help="Worker processes [default: CPUs].")
 @click.option("-q", "--quiet", is_flag=True, help="Print differences and errors only.")
 def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict[str, Any],
                   recursive: bool, no_project: bool, output_dir: str, update: bool,
-                  jobs: int | None, quiet: bool) -> None:
+                  prune: bool, jobs: int | None, quiet: bool) -> None:
     """Compile PATTERNS (default: this folder, recursively) and compare with GOLDEN_DIR.
 
     Goldens are <stem>.chart.json files laid out as `compile -o GOLDEN_DIR` writes them.
@@ -346,12 +348,18 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
         if progress.done < len(planned):
             progress.show(str(planned[progress.done].source))
     progress.clear()
-    for path in extra_goldens(golden, planned, remove=update):
-        tally["extra golden"] = tally.get("extra golden", 0) + 1
-        if update:
+    if prune and not update:
+        _fail(_usage(click.UsageError("--prune goes with --update")))
+    folders = any(Path(p).is_dir() for p in patterns)
+    extras = extra_goldens(golden, planned, recursive=recursive,
+                           remove=update and prune) if folders else []
+    for path in extras:
+        if update and prune:
             click.echo(f"{path}: removed (no pattern compiles to it)")
         else:
-            click.echo(f"{path}: extra golden: no pattern compiles to it")
+            tally["extra golden"] = tally.get("extra golden", 0) + 1
+            hint = " (--update --prune removes it)" if update else ""
+            click.echo(f"{path}: extra golden: no pattern compiles to it{hint}")
     order = ["same", "updated", "changed", "missing golden", "no longer compiles",
              "extra golden"]
     summary = ", ".join(f"{tally[k]} {k}" for k in order if tally.get(k))

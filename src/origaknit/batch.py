@@ -144,6 +144,7 @@ def _compile_and_write(job: Job, output_dir: str) -> Result:
 
     result = Result(job)
     timings: dict[str, float] = {}
+    notes: list[str] = []
     try:
         chart = compile_job(job, timings)
         written = write_outputs(chart, Path(output_dir) / job.subdir, job.stem,
@@ -151,7 +152,8 @@ def _compile_and_write(job: Job, output_dir: str) -> Result:
                                 Context(job.settings["machine"], job.settings["first-needle"],
                                         job.settings["tension"],
                                         selection_invert=job.settings["selection-invert"],
-                                        selection_mirror=job.settings["selection-mirror"]))
+                                        selection_mirror=job.settings["selection-mirror"]),
+                                notes)
     except OrigaknitError as exc:
         result.error = (str(exc) if exc.source == str(job.source)
                         else f"{job.source}: {exc}")
@@ -164,7 +166,7 @@ def _compile_and_write(job: Job, output_dir: str) -> Result:
         return result
     result.width, result.height = chart.width, chart.height
     result.counts = chart.counts()
-    result.warnings = chart.warnings
+    result.warnings = chart.warnings + tuple(notes)
     result.extra = {"cleanup": chart.cleanup}
     result.outputs = tuple(str(p) for p in written)
     result.timings = timings

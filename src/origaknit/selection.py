@@ -35,13 +35,25 @@ def tuck_selection(plan: Plan) -> tuple[np.ndarray, list[int]]:
     chart = plan.chart
     rows = main_rows(plan)
     if not rows:
+        if not (chart.stitches == C.TUCK).any():
+            raise SelectionError("the chart has no tuck stitches, so there is nothing to select")
         raise SelectionError(
             "no row is knitted with the main carriage, so nothing reads a selection: every "
             "tuck is made by hand on the intarsia carriage (compile with --no-fusible to knit "
-            "with the main carriage)", source=chart.source)
+            "with the main carriage)")
     lower = (chart.stitches == C.TUCK) & (chart.units == C.UNIT_FIRST)
     index = [r - 1 for r in rows]
     return lower[index], rows
+
+
+def _require_tucks(plan: Plan, tucks: np.ndarray) -> None:
+    if tucks.any():
+        return
+    if not (plan.chart.stitches == C.TUCK).any():
+        raise SelectionError("the chart has no tuck stitches, so there is nothing to select")
+    raise SelectionError("every tuck row is knitted with the intarsia carriage, which reads no "
+                         "selection: they are tucked by hand (compile with --no-fusible to knit "
+                         "them with the main carriage)")
 
 
 @dataclass(frozen=True)
@@ -96,9 +108,7 @@ def card_layout(plan: Plan, card: Card) -> Layout:
     repeated up to the card's minimum length, with overlap rows to join the ends."""
     tucks, chart_rows = tuck_selection(plan)
     width = plan.chart.width
-    if not tucks.any():
-        raise SelectionError("no row selects needles (no tuck rows on the main carriage): "
-                             "there is nothing to put on a card", source=plan.chart.source)
+    _require_tucks(plan, tucks)
     period = horizontal_period(tucks, width)
     if width <= card.stitches:
         period = width  # the whole chart fits on the card
@@ -112,8 +122,7 @@ def card_layout(plan: Plan, card: Card) -> Layout:
                 else f"a period of at most {card.stitches}")
         raise SelectionError(
             f"the tuck selection {found} ({width} stitches wide); a {card.name} needs {need}: "
-            "use the electronic selection (--format needles) instead",
-            source=plan.chart.source)
+            "use the electronic selection (--format needles) instead")
     repeat = width if period == width else period
     columns = np.zeros((tucks.shape[0], card.stitches), dtype=bool)
     notes = []

@@ -96,6 +96,9 @@ FORMATS: dict[str, tuple[str, Callable[[Chart, Context], bytes]]] = {
 }
 #: formats that always come with another file
 COMPANIONS = {"punchcard": ("punchcard-txt",)}
+#: formats a pattern may not be able to make (no tuck rows, no repeat): skipped with a note,
+#: the others are still written
+OPTIONAL = ("needles", "punchcard", "punchcard-txt", "ec1")
 DEFAULT_FORMATS = ("json", "txt", "png")
 
 
@@ -120,15 +123,29 @@ def output_paths(stem: str, out_dir: str | Path, formats: Iterable[str]) -> dict
 def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
                   formats: Iterable[str] = DEFAULT_FORMATS,
                   timings: dict[str, float] | None = None,
-                  context: Context | None = None) -> list[Path]:
-    """Render every format first, then move them into place; on any failure nothing is left."""
+                  context: Context | None = None,
+                  notes: list[str] | None = None) -> list[Path]:
+    """Render every format first, then move them into place; on any failure nothing is left.
+
+    An optional format this pattern cannot make (a punchcard without a repeat, say) is left
+    out with a line in ``notes`` instead of failing the whole pattern.
+    """
+    from ..selection import SelectionError
+
     formats = parse_formats(list(formats))
     out = Path(out_dir)
     ctx = context or Context()
     rendered = {}
     for fmt in formats:
         start = time.perf_counter()
-        rendered[fmt] = FORMATS[fmt][1](chart, ctx)
+        try:
+            rendered[fmt] = FORMATS[fmt][1](chart, ctx)
+        except SelectionError as exc:
+            if fmt not in OPTIONAL:
+                raise
+            if notes is not None and not fmt.endswith("-txt"):
+                notes.append(f"no {FORMATS[fmt][0].lstrip('.')}: {exc.message}")
+            continue
         if timings is not None:
             timings[fmt] = time.perf_counter() - start
     if out.exists() and not out.is_dir():
@@ -138,6 +155,7 @@ def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
     except OSError as exc:
         raise OrigaknitError(f"cannot create output folder: {exc.strerror}",
                              source=str(out)) from None
+    formats = tuple(f for f in formats if f in rendered)
     targets = output_paths(stem, out, formats)
     for target in targets.values():
         if target.is_dir():

@@ -224,3 +224,18 @@ def test_prune_removes_extra_goldens_and_skips_folders(golden, tmp_path):
     assert pruned.exit_code == 0 and "stale.chart.json: removed" in pruned.output
     assert not (golden / "stale.chart.json").exists() and (golden / "odd.chart.json").is_dir()
     assert run("check", golden, PATTERNS, "-g", "3.2x4.1", "--prune").exit_code == 2
+
+
+def test_project_globs_stay_within_a_folder_unless_doubled(tmp_path):
+    (tmp_path / "sub").mkdir()
+    shutil.copy(PATTERNS / "horizontal-mountain.svg", tmp_path / "top.svg")
+    shutil.copy(PATTERNS / "horizontal-mountain.svg", tmp_path / "sub" / "deep.svg")
+    write(tmp_path, "origaknit.yaml", 'gauge: 2x2\npatterns:\n  "*.svg": {tension: "5"}\n'
+          '  "**/deep.svg": {width-mm: 50}\n')
+    def settings(path):
+        out = run("config", path).output.splitlines()[1:]
+        return {ln.split()[0]: ln for ln in out}
+
+    top, deep = settings(tmp_path / "top.svg"), settings(tmp_path / "sub" / "deep.svg")
+    assert "5" in top["tension"].split()[1] and "(not" in deep["tension"]
+    assert "50" in deep["width-mm"] and "(not" in top["width-mm"]

@@ -246,3 +246,29 @@ def test_golden_instructions(svg, update_golden):
     chart = origaknit.compile(svg, GAUGE)
     text = render_instructions(build_plan(chart, tension="5"))
     check_golden(GOLDEN / f"{svg.stem}.instructions.md", text, update_golden)
+
+
+def test_a_plan_failing_its_checks_is_refused_and_warnings_reach_the_summary(tmp_path):
+    from origaknit.emit import write_outputs
+    from origaknit.errors import OrigaknitError
+
+    bad = hand_chart(stitches=["kkk", "ktk", "ktk", "ktk", "kkk"],
+                     units=["...", ".1.", ".1.", ".1.", "..."])
+    with pytest.raises(OrigaknitError, match="fails 1 check.*4 loops"):
+        write_outputs(bad, tmp_path, "bad", ["json", "instructions"])
+    assert list(tmp_path.iterdir()) == []
+    notes: list[str] = []
+    chart = origaknit.compile(PATTERNS / "horizontal-valley.svg", GAUGE)
+    write_outputs(chart, tmp_path, "hv", ["instructions"], notes=notes)
+    assert any(n.startswith("plan: row 21") and "neighbouring needles tuck" in n for n in notes)
+
+
+def test_the_main_carriage_yarn_is_followed_across_intarsia_rows():
+    chart = hand_chart(stitches=["kkkk"] * 5,
+                       yarns=["aaaa", "faaf", "faaf", "faaf", "aaaa"])  # 3 intarsia rows
+    plan = build_plan(chart)
+    first, last = plan.passes[0], plan.passes[4]
+    assert any(n.startswith("thread the main carriage") for n in first.notes)
+    assert any("hangs at the left edge since row 1" in n for n in last.notes)
+    fusible = hand_chart(stitches=["kkkk"] * 3, yarns=["ffff", "faaf", "aaaa"])
+    assert any("change the main carriage's yarn" in n for n in build_plan(fusible).passes[2].notes)

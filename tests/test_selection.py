@@ -112,7 +112,8 @@ def test_ec1_sheet_reads_back_and_takes_any_period_up_to_60():
     card = load_card("ec1")
     grid = read_card_svg(render_card(plan, "ec1", text=False).decode(), card)
     marked = grid[:, ::-1] if card.mirror else grid
-    assert np.array_equal(marked[: chart.height, :60], np.tile(tucks_of(chart)[:, :5], (1, 12)))
+    tucks = ~marked if card.hole_means == "knit" else marked
+    assert np.array_equal(tucks[: chart.height, :60], np.tile(tucks_of(chart)[:, :5], (1, 12)))
     with pytest.raises(SelectionError, match="repeats every 5 stitches.*dividing 24"):
         render_card(plan, "punchcard", text=False)
 
@@ -133,7 +134,8 @@ def test_a_narrow_chart_fits_the_card_whole():
     chart = tuck_chart(20, pattern=[0, 3, 4, 11, 19])
     grid = card_grid_from_text(render_card(build_plan(chart), "punchcard", text=True).decode())
     card = load_card("punchcard24")
-    body = grid[card.overlap_rows:][:, ::-1]
+    body = grid[card.overlap_rows:]
+    body = body[:, ::-1] if card.mirror else body
     assert np.array_equal(~body[: chart.height, :20], tucks_of(chart))
 
 

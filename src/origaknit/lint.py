@@ -45,50 +45,59 @@ class Vertex:
 
 
 def interior_vertices(pattern: CreasePattern) -> list[Vertex]:
-    """Vertices of the crease graph (creases split where they cross) away from the outline,
-    each with the folds that meet there."""
+    """Vertices of the crease graph away from the outline, each with the folds that meet
+    there: crease ends, and points where creases cross without being split (an SVG draws a
+    line once across the sheet). Nearby points are one vertex, within a tolerance relative to
+    the pattern's size, so floating-point crossings do not make slivers."""
     import shapely
     from shapely.geometry import LineString, Point
-    from shapely.ops import unary_union
 
+    from .cleanup import _snap
     from .sheet import find_sheet
 
     folds = [c for c in pattern.creases if c.assignment in ("M", "V", "F", "U")]
     if not folds:
         return []
     xmin, ymin, xmax, ymax = pattern.bounds()
-    tol = VERTEX_TOLERANCE * max(xmax - xmin, ymax - ymin, 1e-12)
+    tol = 1e-5 * max(xmax - xmin, ymax - ymin, 1e-12)
+    xy = np.array([(c.x1, c.y1, c.x2, c.y2) for c in folds])
     lines = [LineString([(c.x1, c.y1), (c.x2, c.y2)]) for c in folds]
-    noded = unary_union(lines)
-    pieces = list(getattr(noded, "geoms", [noded]))
     tree = shapely.STRtree(lines)
+    points = [xy[:, :2], xy[:, 2:]]
+    left, right = tree.query(lines, predicate="intersects")
+    keep = left < right
+    for i, j in zip(left[keep].tolist(), right[keep].tolist(), strict=True):
+        p, r = xy[i, :2], xy[i, 2:] - xy[i, :2]
+        q, s = xy[j, :2], xy[j, 2:] - xy[j, :2]
+        denom = r[0] * s[1] - r[1] * s[0]
+        if abs(denom) < 1e-12 * (np.hypot(*r) * np.hypot(*s)):
+            continue  # parallel: they meet at ends, which are listed already
+        t = ((q[0] - p[0]) * s[1] - (q[1] - p[1]) * s[0]) / denom
+        points.append((p + t * r)[None, :])
+    candidates, _ = _snap(np.concatenate(points), tol)
+    unique = np.unique(np.round(candidates / tol).astype(np.int64), axis=0, return_index=True)[1]
     try:
         boundary = find_sheet(pattern).polygon.boundary
     except OrigaknitError:
         boundary = None
-    incident: dict[tuple[int, int], list[tuple[float, str]]] = {}
-    points: dict[tuple[int, int], tuple[float, float]] = {}
-    for piece in pieces:
-        (ax, ay), (bx, by) = piece.coords[0], piece.coords[-1]
-        mid = Point((ax + bx) / 2, (ay + by) / 2)
-        owners = tree.query(mid, predicate="dwithin", distance=tol * 10)
-        if len(owners) == 0:
-            continue
-        letter = folds[int(min(owners))].assignment
-        for (px, py), (qx, qy) in (((ax, ay), (bx, by)), ((bx, by), (ax, ay))):
-            key = (round(px / tol), round(py / tol))
-            points.setdefault(key, (px, py))
-            angle = math.degrees(math.atan2(qy - py, qx - px)) % 360.0
-            incident.setdefault(key, []).append((angle, letter))
     out = []
-    for key, items in sorted(incident.items()):
-        x, y = points[key]
-        if boundary is not None and boundary.distance(Point(x, y)) <= tol * 10:
+    for x, y in candidates[np.sort(unique)].tolist():
+        point = Point(x, y)
+        if boundary is not None and boundary.distance(point) <= tol * 10:
             continue
-        if len(items) < 2:
-            continue  # a crease ending in the middle of the sheet: no vertex condition
-        out.append(Vertex(x, y, tuple(sorted(items))))
-    return out
+        incident: list[tuple[float, str]] = []
+        for k in tree.query(point, predicate="dwithin", distance=tol * 2).tolist():
+            c = folds[k]
+            length = math.hypot(c.x2 - c.x1, c.y2 - c.y1)
+            t = ((x - c.x1) * (c.x2 - c.x1) + (y - c.y1) * (c.y2 - c.y1)) / length ** 2
+            forward = math.degrees(math.atan2(c.y2 - c.y1, c.x2 - c.x1)) % 360.0
+            if t * length > tol * 2:
+                incident.append(((forward + 180.0) % 360.0, c.assignment))
+            if (1 - t) * length > tol * 2:
+                incident.append((forward, c.assignment))
+        if len(incident) >= 2:
+            out.append(Vertex(x, y, tuple(sorted(incident))))
+    return sorted(out, key=lambda v: (round(v.x / tol), round(v.y / tol)))
 
 
 def maekawa(vertex: Vertex) -> int:

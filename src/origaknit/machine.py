@@ -54,6 +54,7 @@ class Machine:
     selected_means: str = "knit"
     first_pass: str = "bottom"
     knit_side: bool = True
+    selection_verified: bool = False
 
     def method(self, name: str) -> Method:
         return dict(self.methods)[name]
@@ -164,4 +165,5 @@ def _build(key: str, data: dict[str, Any]) -> Machine:
         selected_means=str(image.get("selected_means", "knit")),
         first_pass=str(image.get("first_pass", "bottom")),
         knit_side=bool(image.get("knit_side", True)),
+        selection_verified=bool(image.get("verified", False)),
     )

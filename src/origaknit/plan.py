@@ -208,6 +208,7 @@ class _Builder:
             p.selection_row = index
         plan = Plan(chart, machine, self.placement, passes, [], self.checks)
         self._shape(plan)
+        self._main_yarn(plan)
         balls = self._intarsia(plan)
         plan.balls = balls
         self._purl(plan)
@@ -261,6 +262,33 @@ class _Builder:
         last.operations.append({"kind": "bind_off", "when": "after",
                                 "needles": [self.needle(hi), self.needle(lo)],
                                 "method": self.method("bind_off")})
+
+    # -- the main carriage's own yarn -----------------------------------------------------------
+    def _main_yarn(self, plan: Plan) -> None:
+        """Thread, change, and follow the main carriage's yarn across runs of intarsia rows:
+        it hangs at the edge where the carriage's last row ended."""
+        yarn: str | None = None
+        hang: str | None = None
+        last = 0
+        name = self.machine.main.name
+        for p in plan.passes:
+            if p.carriage != "main":
+                continue
+            words = YARN_WORDS[p.yarn or "main"]
+            if yarn is None:
+                p.notes.append(f"thread the {name} with {words}")
+            elif yarn != p.yarn:
+                p.notes.append(f"change the {name}'s yarn to {words}: cut the old yarn at the "
+                               f"{hang} edge, leaving a tail, and join the new one")
+            elif hang != p.start_side:
+                rows = f"row {last + 1}" if p.row - last == 2 else \
+                    f"rows {last + 1}-{p.row - 1}"
+                p.notes.append(
+                    f"the {name}'s yarn hangs at the {hang} edge since row {last} ({rows} on the "
+                    f"intarsia carriage): carry it loosely up the edge and across to the "
+                    f"{p.start_side}, or cut it and rejoin it at the {p.start_side}")
+            yarn, last = p.yarn, p.row
+            hang = "left" if p.start_side == "right" else "right"
 
     # -- intarsia blocks and balls ------------------------------------------------------------
     def _intarsia(self, plan: Plan) -> list[Ball]:

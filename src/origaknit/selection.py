@@ -125,9 +125,11 @@ def card_layout(plan: Plan, card: Card) -> Layout:
             "use the electronic selection (--format needles) instead")
     repeat = width if period == width else period
     columns = np.zeros((tucks.shape[0], card.stitches), dtype=bool)
-    notes = []
+    notes = [f"column 1 is chart stitch 1, on needle {plan.needle(0)}"]
     if repeat == width:
         columns[:, :width] = tucks  # the whole chart fits on the card
+        if not card.period_must_divide:
+            notes.append(f"set the reader's pattern width to {width} stitches")
     else:
         copies = card.stitches // repeat  # the repeat drawn as often as it fits
         columns[:, :copies * repeat] = np.tile(tucks[:, :repeat], (1, copies))
@@ -164,8 +166,8 @@ def card_text(plan: Plan, card: Card, layout: Layout) -> str:
         f"{mark} = {'punched hole' if card.kind == 'punchcard' else 'marked square'}, "
         f"which {'knits' if card.hole_means == 'knit' else 'selects the needle to tuck'} with "
         f"cam T; . = blank",
-        f"repeat: {layout.period} stitch(es); column 1 is chart stitch 1"
-        + (" (the card reads mirrored: columns run right to left)" if card.mirror else ""),
+        f"repeat: {layout.period} stitch{'es' if layout.period != 1 else ''}"
+        + (" (the card is punched mirrored: columns run right to left)" if card.mirror else ""),
         f"the reader reads {card.read_offset_rows} rows below the visible row: set the card so "
         "row 1 is read for the first pass" if card.read_offset_rows else
         "set the card so row 1 is read for the first pass",
@@ -227,6 +229,13 @@ def card_svg(plan: Plan, card: Card, layout: Layout) -> str:
     cy = card.end_margin_mm + first * py
     out.append(f'  <line id="row-1" x1="0" y1="{_f(cy)}" x2="{_f(width)}" y2="{_f(cy)}" '
                'stroke="#ff0000" stroke-width="0.3"/>')
+    if card.read_offset_rows and first + card.read_offset_rows < rows:
+        cy = card.end_margin_mm + (first + card.read_offset_rows) * py
+        out.append(f'  <line id="window" x1="0" y1="{_f(cy)}" x2="{_f(width)}" '
+                   f'y2="{_f(cy)}" stroke="#0000ff" stroke-width="0.3" '
+                   'stroke-dasharray="1,1"/>')
+        out.append(f'  <text x="{_f(width - card.side_margin_mm + 1)}" y="{_f(cy - 0.5)}" '
+                   'font-size="2" font-family="sans-serif">window</text>')
     out.append("</svg>")
     return "\n".join(out) + "\n"
 

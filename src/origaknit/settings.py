@@ -15,8 +15,8 @@ the file (``rules``) are relative to its folder too.
 
 from __future__ import annotations
 
-import fnmatch
 import math
+import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -149,6 +149,29 @@ def find_project(pattern: Path) -> Path | None:
     return None
 
 
+def _glob(pattern: str) -> re.Pattern[str]:
+    """A path glob as compile's own globs read it: ``*`` and ``?`` stay within one folder,
+    ``**`` crosses folders."""
+    out, i = [], 0
+    while i < len(pattern):
+        if pattern.startswith("**/", i):
+            out.append("(?:.*/)?")
+            i += 3
+        elif pattern.startswith("**", i):
+            out.append(".*")
+            i += 2
+        elif pattern[i] == "*":
+            out.append("[^/]*")
+            i += 1
+        elif pattern[i] == "?":
+            out.append("[^/]")
+            i += 1
+        else:
+            out.append(re.escape(pattern[i]))
+            i += 1
+    return re.compile("".join(out))
+
+
 _PROJECT_CACHE: dict[tuple[Path, int, int], ProjectFile] = {}
 
 
@@ -173,7 +196,7 @@ def settings_for(pattern: Path, cli: Mapping[str, Any], *, use_project: bool = T
         except ValueError:
             relative = pattern.name
         for key, options in project.patterns:
-            if key == relative or fnmatch.fnmatchcase(relative, key):
+            if key == relative or _glob(key).fullmatch(relative):
                 layers.append((options, f"{project.path} (patterns: {key})"))
         for options, origin in layers:
             for key, value in options.items():

@@ -23,13 +23,29 @@ class Context:
         self.machine, self.first_needle, self.tension = machine, first_needle, tension
         self.selection_invert, self.selection_mirror = selection_invert, selection_mirror
         self._plan: Any = None
+        #: the plan's feasibility warnings, for the summary
+        self.notes: list[str] = []
 
     def plan(self, chart: Chart) -> Any:
+        """The plan, once; its error-level checks refuse it (the chart cannot be knitted)."""
         if self._plan is None:
-            from ..plan import build_plan
+            from ..plan import PlanError, build_plan
 
-            self._plan = build_plan(chart, self.machine, first_needle=self.first_needle,
-                                    tension=self.tension)
+            plan = build_plan(chart, self.machine, first_needle=self.first_needle,
+                              tension=self.tension)
+            errors = [c for c in plan.checks if c["level"] == "error"]
+            if errors:
+                listed = "; ".join(f"row {c['row']}"
+                                   + (f" ({'-'.join(dict.fromkeys(c['needles']))})"
+                                      if c["needles"] else "") + f": {c['message']}"
+                                   for c in errors[:3])
+                more = f"; and {len(errors) - 3} more" if len(errors) > 3 else ""
+                raise PlanError(f"the plan fails {len(errors)} check(s): {listed}{more}")
+            self.notes = [f"plan: row {c['row']}"
+                          + (f" ({'-'.join(dict.fromkeys(c['needles']))})" if c["needles"]
+                             else "") + f": {c['message']}"
+                          for c in plan.checks]
+            self._plan = plan
         return self._plan
 
 
@@ -155,6 +171,8 @@ def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
     except OSError as exc:
         raise OrigaknitError(f"cannot create output folder: {exc.strerror}",
                              source=str(out)) from None
+    if notes is not None:
+        notes.extend(n for n in ctx.notes if n not in notes)
     formats = tuple(f for f in formats if f in rendered)
     targets = output_paths(stem, out, formats)
     for target in targets.values():

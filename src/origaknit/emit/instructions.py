@@ -108,9 +108,14 @@ class _Writer:
         out += self._selection()
         out += ["", "## Cast on", ""]
         first = passes[0]
+        if any(op["kind"] == "transfer" for p in passes for op in p.operations):
+            out.append(f"- Set up the {machine.ribber} ribber at pitch P (needles point to point) "
+                       "with the ribber carriage coupled; its needles stay out of work except "
+                       "where the rows below transfer a stitch to them.")
         cast = next(op for op in first.operations if op["kind"] == "cast_on")
         out.append(f"- Needles {self.ranges(self._span(first))} to working position (B); "
-                   f"{machine.method('cast_on').text}{self.flag(cast['method'])}.")
+                   f"{machine.method('cast_on').text}{self.flag(cast['method'])}; then work "
+                   "row 1 as below.")
         out.append(f"- Carriage on the {first.start_side} ({SIDE[first.start_side]}), row "
                    "counter at RC000.")
         out += ["", "## Rows", ""]
@@ -131,6 +136,9 @@ class _Writer:
         main = [p for p in plan.passes if p.carriage == "main"]
         stem = plan.chart.source.rsplit(".", 1)[0] if "." in plan.chart.source else \
             plan.chart.source
+        chart = plan.chart
+        span = f"{plan.needle(chart.width - 1)} to {plan.needle(0)}"
+        flag = "" if machine.selection_verified else f" {FLAG}"
         if cam_rows:
             listed = _rows_text(cam_rows)
             if machine.patterning == "electronic":
@@ -142,11 +150,20 @@ class _Writer:
                 out.append(f"- Start the pattern (row 1 of the selection) before row "
                            f"{main[0].row}, the first main-carriage row; it advances with each "
                            "main-carriage pass only.")
+                polarity = ("black (selected) needles knit and white ones tuck"
+                            if machine.selected_means == "knit"
+                            else "black (selected) needles tuck")
+                out.append(f"- The image covers needles {span}: with an AYAB-protocol "
+                           f"interface set the start and stop needles to {span}. Its bottom row "
+                           f"is the first pass, pixel 0 is chart stitch 1 ({plan.needle(0)}), "
+                           f"and {polarity}{flag}.")
             elif machine.patterning == "punchcard":
                 out.append(f"- Insert the card `{stem}.punchcard.svg` with its row 1 at the "
                            "reading position and lock it; release it before row "
                            f"{main[0].row} so it turns one row per main-carriage pass; lock it "
                            f"again after row {main[-1].row}.")
+                out.append(f"- Card column 1 is chart stitch 1, on needle {plan.needle(0)}; the "
+                           f"card repeats every 24 needles from there{flag}.")
             else:
                 out.append("- This machine has no needle selection: push the tucking needles "
                            "by hand.")
@@ -233,7 +250,8 @@ class _Writer:
                                f"RC{passes[j].row:03d}): {j - k + 1} rows alike")
                     out.append("")
                     name = self._carriage_name(p)
-                    out.append(f"- {name[0].upper()}{name[1:]}, starting {SIDE[p.start_side]}; "
+                    out.append(f"- {name[0].upper()}{name[1:]}; row {p.row} starts "
+                               f"{SIDE[p.start_side]} and the directions alternate; "
                                + self._yarn_text(p, group=True) + ".")
                     for op in p.operations:
                         text = self._op(op)
@@ -268,9 +286,6 @@ class _Writer:
 
     def _changes(self, previous: Pass | None, p: Pass) -> list[str]:
         if previous is None:
-            if p.carriage == "main":
-                return [f"Thread the {self.plan.machine.main.name} with "
-                        f"{YARN_WORDS[p.yarn or 'main']}."]
             return []
         out = []
         if previous.carriage != p.carriage:
@@ -278,10 +293,6 @@ class _Writer:
             out.append(f"Change carriage: take off the {self._carriage_name(previous)} "
                        f"(it is at the {side}, {SIDE[side]}) and set the "
                        f"{self._carriage_name(p)} on the {side}.")
-        if p.carriage == "main" and (previous.carriage != "main" or previous.yarn != p.yarn):
-            out.append(f"The {self.plan.machine.main.name} knits this row with "
-                       f"{YARN_WORDS[p.yarn or 'main']}"
-                       + (" (change its yarn)." if previous.carriage == "main" else "."))
         return out
 
     def _yarn_text(self, p: Pass, group: bool = False) -> str:
@@ -310,7 +321,9 @@ class _Writer:
             if text:
                 out.append(f"- Before the row: {text}")
         if p.carriage == "intarsia":
-            out.append(f"- Lay the yarns from the {p.start_side} ({SIDE[p.start_side]} side):")
+            out.append(f"- Lay the yarns from the {p.start_side} ({SIDE[p.start_side]} side), "
+                       "crossing each yarn over its neighbour's at every change of block so "
+                       "no hole opens between them:")
             for b in p.blocks:
                 extra = {"new": ", new ball: leave a tail", "carry": ", carried",
                          "cut": ", rejoined"}.get(b.note, "")
@@ -318,8 +331,11 @@ class _Writer:
                            f"(ball {b.ball}{extra})")
             for note in p.notes:
                 out.append(f"- {note[0].upper()}{note[1:]}.")
-        elif not change:
-            out.append(f"- Knit with {YARN_WORDS[p.yarn or 'main']}.")
+        else:
+            for note in p.notes:
+                out.append(f"- {note[0].upper()}{note[1:]}.")
+            if not p.notes:
+                out.append(f"- Knit with {YARN_WORDS[p.yarn or 'main']}.")
         for op in during:
             text = self._op(op)
             if text:
@@ -350,8 +366,12 @@ class _Writer:
             return (f"knit {self.ranges(needles)} as jersey for now: re-formed as purl after "
                     f"row {op['reform_after_row']}.")
         if kind == "tuck":
-            how = ("cam T, with the tucking needles selected" if op["method"] == "tuck_cam"
-                   else "by hand (" + self.plan.machine.method("tuck_hand").text + ")")
+            if op["method"] == "tuck_cam":
+                how = ("cam T; the selection picks the knitting needles, the others tuck"
+                       if self.plan.machine.selected_means == "knit"
+                       else "cam T, with the tucking needles selected")
+            else:
+                how = "by hand: " + self.plan.machine.method("tuck_hand").text
             return (f"{self.ranges(needles)} tuck ({how}){flag}; they knit both loops off in "
                     f"row {op['knit_off_row']}.")
         if kind == "knit_off":
@@ -387,11 +407,30 @@ class _Writer:
                        f"{heat.get('time_s', '?')} s{flag}. Keep the crease lines away from "
                        "the heat where you can, so they stay soft.")
         if chart.joins:
-            out.append("- Seams (sew these edges together as the pattern's join marks pair "
-                       "them" + (", after heat-setting" if has_fusible else "") + "):")
-            for join in chart.joins:
-                out.append(f"  - {join.source}: {self._join_text(join)}")
+            pairs, alone = self._seams()
+            out.append("- Seams" + (", after heat-setting" if has_fusible else "") + ":")
+            for a, b in pairs:
+                out.append(f"  - sew {self._join_text(a)} to {self._join_text(b)}, matching "
+                           "them from their lower ends")
+            for join in alone:
+                out.append(f"  - {join.source}: {self._join_text(join)} (sew it where the "
+                           "pattern's join marks pair it)")
         return out
+
+    def _seams(self) -> tuple[list[tuple[Any, Any]], list[Any]]:
+        """Join edges paired the way compile checks seams (equal length and direction)."""
+        from ..model import Crease
+        from ..seams import seam_pairs
+
+        chart = self.plan.chart
+        cw = chart.sheet_mm[0] / chart.width if chart.width else 1.0
+        ch = chart.sheet_mm[1] / chart.height if chart.height else 1.0
+        as_mm = [Crease(j.start[0] * cw, j.start[1] * ch, j.end[0] * cw, j.end[1] * ch, "J",
+                        j.source) for j in chart.joins]
+        by_source = {j.source: j for j in chart.joins}
+        pairs = [(by_source[a.source], by_source[b.source]) for a, b in seam_pairs(as_mm)]
+        paired = {j.source for pair in pairs for j in pair}
+        return pairs, [j for j in chart.joins if j.source not in paired]
 
     def _join_text(self, join: Any) -> str:
         chart = self.plan.chart

@@ -7,8 +7,8 @@ period_must_divide: false    # the EC1 is set to the pattern's width (1-60)     
 min_rows: 1
 overlap_rows: 0
 read_offset_rows: 0          # mark the start row with the sheet's row guide       [verify]
-hole_means: tuck             # a marked square selects the needle; with cam T the
-                             # selected needles tuck                               [verify]
+hole_means: knit             # a marked square selects the needle; as for the electronic
+                             # selection, a selected needle knits with cam T        [verify]
 mirror: false                #                                                     [verify]
 column_pitch_mm: 3.0         #                                                     [verify]
 row_pitch_mm: 3.0            #                                                     [verify]

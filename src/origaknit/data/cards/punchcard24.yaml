@@ -8,8 +8,8 @@ min_rows: 36                 # a card shorter than this cannot rotate on the rea
 overlap_rows: 2              # rows repeated at each end so the ends overlap to join [sure]
 read_offset_rows: 5          # the row read is this many rows below the visible one [verify]
 hole_means: knit             # with cam T, a hole knits and a blank tucks           [sure]
-mirror: true                 # the card reads mirrored, so it is punched as the
-                             # knit-side chart reads                               [verify]
+mirror: false                # punch the card as the knit-side chart reads: the reader
+                             # mirrors it onto the bed, as the chart is mirrored    [verify]
 column_pitch_mm: 5.0         #                                                     [verify]
 row_pitch_mm: 5.0            #                                                     [verify]
 hole_diameter_mm: 3.5        #                                                     [verify]

@@ -14,6 +14,7 @@ selection_image:
   first_pass: bottom         # the image's bottom row is the first pass              [verify]
   knit_side: true            # columns as seen from the knit side: pixel 0 = chart
                              # stitch 1, the knitter's rightmost needle              [verify]
+  verified: false
 ribber: null                 # no ribber: purls are re-formed with a latch tool
 carriages:
   main:
@@ -40,7 +41,8 @@ methods:
     verified: true
   purl_reform:
     text: >-
-      drop the stitch down its column and latch it back up as purl, working from the knit side
+      drop the stitch down its column and latch it back up as a knit stitch on the side facing
+      you (the purl side), so it shows as purl on the front
     verified: true
   tuck_cam:
     text: >-
@@ -49,17 +51,18 @@ methods:
     verified: false          # electronic selection polarity on the SK840          [verify]
   tuck_hand:
     text: >-
-      by hand: before the tuck row, push the tucking needles to holding position (D) with the
-      Russel levers on I, and lay the yarn into their hooks after the pass so each holds a loop
-      and the new yarn; the next row (needles back to B, levers on II) knits both loops off
-    verified: false          # a needle in holding position normally slips       [verify]
+      before the row, pull each tucking needle out to holding position (D) so the pass leaves
+      it alone; after the row, lift the yarn lying in front of it into its hook with a
+      transfer tool (it now holds its old loop and the new yarn) and push it back to B; the
+      next row knits both loops off
+    verified: false          # the hand method on the intarsia carriage           [verify]
   twist:
     text: >-
       before the row: lift both loops onto two transfer tools, put back first the loop that
       must show on top on the knit side, then the other, so the two stitches cross
     verified: true
   cast_on:
-    text: e-wrap or waste-yarn cast-on over the needles in work, then knit the first row
+    text: e-wrap (or waste-yarn) cast-on with the main yarn over the needles in work
     verified: true
   bind_off:
     text: latch-tool bind-off over the needles in work

@@ -139,6 +139,13 @@ def compile_job(job: Job, timings: dict[str, float] | None = None):  # -> Chart
                            timings=timings)
 
 
+def error_line(job: Job, exc: OrigaknitError) -> str:
+    """One line naming the pattern once: its path, then the cause."""
+    if exc.source in (None, str(job.source), job.source.name):
+        return f"{job.source}: {exc.message}"
+    return f"{job.source}: {exc}"
+
+
 def _compile_and_write(job: Job, output_dir: str) -> Result:
     from .emit import Context, write_outputs
 
@@ -155,8 +162,7 @@ def _compile_and_write(job: Job, output_dir: str) -> Result:
                                         selection_mirror=job.settings["selection-mirror"]),
                                 notes)
     except OrigaknitError as exc:
-        result.error = (str(exc) if exc.source == str(job.source)
-                        else f"{job.source}: {exc}")
+        result.error = error_line(job, exc)
         return result
     except Exception as exc:  # noqa: BLE001 - a bug must not stop the batch
         if os.environ.get("ORIGAKNIT_DEBUG"):
@@ -182,14 +188,14 @@ def run(jobs: list[Job], work: Callable[[Job], Result], *, workers: int = 1) -> 
         return
     from concurrent.futures import ProcessPoolExecutor
 
-    with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
-        futures = [pool.submit(work, job) for job in jobs]
-        try:
-            for future in futures:
-                yield future.result()
-        finally:
-            for future in futures:
-                future.cancel()
+    pool = ProcessPoolExecutor(max_workers=min(workers, len(jobs)))
+    futures = [pool.submit(work, job) for job in jobs]
+    try:
+        for future in futures:
+            yield future.result()
+    finally:
+        # a caller that stops early (--fail-fast) leaves the jobs not yet started undone
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 class CompileWork:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from .batch import Job, Result, compile_job
+from .batch import Job, Result, compile_job, error_line
 from .chart import read_chart
 from .errors import OrigaknitError
 
@@ -29,7 +29,7 @@ class CheckWork:
         try:
             chart = compile_job(job)
         except OrigaknitError as exc:
-            message = str(exc) if exc.source == str(job.source) else f"{job.source}: {exc}"
+            message = error_line(job, exc)
             result.error = message
             result.extra = {"status": "no longer compiles",
                             "report": f"{job.source}: no longer compiles: {message}"}

@@ -56,8 +56,8 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
                      help="Stitches x rows per cm of relaxed plain knitting (3.2x4.1), or per "
                           "10 cm (32x41/10cm)."),
         click.option("-f", "--format", "format_", metavar="LIST",
-                     help="Comma-separated outputs: json, txt, png, instructions, plan, "
-                          "needles, punchcard, ec1  [default: json,txt,png]"),
+                     help="Comma-separated outputs: json, txt, png, preview, instructions, "
+                          "plan, needles, punchcard, ec1  [default: json,txt,png]"),
         click.option("--rules", metavar="FILE",
                      help="A YAML rule table laid over the built-in one (see the README)."),
         click.option("--width-mm", type=float, metavar="MM",
@@ -68,7 +68,7 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
                      help="Hold heat-fusible yarn in the panels (default), or knit main yarn "
                           "only."),
         click.option("--machine", metavar="NAME",
-                     help="Machine profile: sk840, sk840-noribber or a .yaml file "
+                     help="Machine profile: sk840, sk840-noribber, sk280 or a .yaml file "
                           "[default: sk840]"),
         click.option("--first-needle", metavar="NEEDLE",
                      help="Needle of chart stitch 1, e.g. R40 [default: centred on 0]"),
@@ -76,10 +76,10 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
                      help="Tension dial setting of the gauge swatch, for the instructions."),
         click.option("--convention", metavar="NAME",
                      help="SVG colour convention  [default: origaknit]"),
-        click.option("--flip", is_flag=True, default=None,
+        click.option("--flip/--no-flip", default=None,
                      help="Turn the sheet over: left and right exchange, mountains become "
                           "valleys."),
-        click.option("--mirror", is_flag=True, default=None,
+        click.option("--mirror/--no-mirror", default=None,
                      help="Knit the mirror-image design (left and right exchange only)."),
         click.option("--selection-invert", is_flag=True, default=None,
                      help="Needle selection image: swap black and white."),

@@ -77,8 +77,8 @@ def selection_image(plan: Plan, *, invert: bool = False, mirror: bool = False) -
     """
     machine = plan.machine
     tucks, chart_rows = tuck_selection(plan)
-    in_work = (plan.chart.stitches != C.NO_STITCH)[[r - 1 for r in chart_rows]]
-    selected = ~tucks & in_work if machine.selected_means == "knit" else tucks
+    # needles out of work (a shaped row) are left selected: white would read as a tuck
+    selected = ~tucks if machine.selected_means == "knit" else tucks
     if invert:
         selected = ~selected
     grid = selected

@@ -20,6 +20,7 @@ import yaml
 
 from ..errors import UsageError
 from ..model import ASSIGNMENTS
+from ..yaml_mapping import read_mapping
 
 RGB = tuple[int, int, int]
 
@@ -185,14 +186,7 @@ def _builtin(name: str) -> Convention:
 @lru_cache(maxsize=32)
 def _user_convention(resolved: str, shown: str, mtime_ns: int, size: int) -> Convention:
     """Cached per file version (path, mtime, size): an edited file is read again."""
-    try:
-        entry = yaml.safe_load(Path(resolved).read_text("utf-8"))
-    except (OSError, UnicodeDecodeError) as exc:
-        raise UsageError(f"cannot read convention file: {exc}", source=shown) from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        at = f" at line {mark.line + 1}" if mark else ""
-        raise UsageError(f"malformed YAML{at}", source=shown) from None
+    entry: Any = read_mapping(resolved, "convention file", UsageError)
     if isinstance(entry, dict) and len(entry) == 1 and not (_KEYS & set(entry)):
         (inner,) = entry.values()
         if isinstance(inner, dict) and _KEYS & set(inner):

@@ -464,7 +464,7 @@ class _Builder:
         for r in range(H - 1):
             for start, end in _true_runs(both[r]):
                 self.check("warning", r + 2, [self.needle(end), self.needle(start)],
-                           f"loops twisted in rows {r + 1} and {r + 2} in a row: overstretched "
+                           f"loops twisted in both rows {r + 1} and {r + 2}: overstretched "
                            "yarn may break")
         held = np.zeros_like(twisted)
         held[1:] = tucking[:-1]

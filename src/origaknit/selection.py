@@ -135,7 +135,7 @@ def card_layout(plan: Plan, card: Card) -> Layout:
         columns[:, :copies * repeat] = np.tile(tucks[:, :repeat], (1, copies))
         if not card.period_must_divide:
             notes.append(f"set the reader's pattern width to {copies * repeat} stitches "
-                         f"({copies} repeats of {repeat})")
+                         f"({copies} repeat{'s' if copies != 1 else ''} of {repeat})")
     marked = columns if card.hole_means == "tuck" else ~columns
     if card.mirror:
         marked = marked[:, ::-1]

@@ -20,10 +20,12 @@ def _rows_text(rows: list[int]) -> str:
             parts.append([r])
     return ", ".join(f"{p[0]}-{p[-1]}" if len(p) > 1 else str(p[0]) for p in parts)
 FLAG = "[unverified: swatch first]"
-_OP_WORDS = {
-    "cross": "crosses", "transfer": "transfers", "reform": "latch re-forms",
-    "tuck": "tuck rows", "increase": "increases", "decrease": "decreases",
-    "carry": "yarn carries", "rejoin": "cut-and-rejoins",
+_OP_WORDS = {  # kind -> (one, many)
+    "cross": ("cross", "crosses"), "transfer": ("transfer", "transfers"),
+    "reform": ("latch re-form", "latch re-forms"), "tuck": ("row of hand tucks",
+                                                            "rows of hand tucks"),
+    "increase": ("increase", "increases"), "decrease": ("decrease", "decreases"),
+    "carry": ("yarn carry", "yarn carries"), "rejoin": ("cut-and-rejoin", "cut-and-rejoins"),
 }
 
 
@@ -209,8 +211,7 @@ class _Writer:
                 if kind in _OP_WORDS:
                     counts[kind] = counts.get(kind, 0) + (1 if kind not in (
                         "transfer", "increase", "decrease") else len(op["needles"]))
-        return [(_OP_WORDS[k] if k != "tuck" else "rows of hand tucks", n)
-                for k, n in counts.items()]
+        return [(_OP_WORDS[k][0 if n == 1 else 1], n) for k, n in counts.items()]
 
     def _checks(self) -> list[str]:
         checks = self.plan.checks

@@ -63,3 +63,11 @@ def write(tmp_path: Path, name: str, text: str) -> Path:
     path = tmp_path / name
     path.write_text(text, encoding="utf-8")
     return path
+
+
+@pytest.fixture(autouse=True)
+def _work_in_a_scratch_folder(tmp_path_factory: pytest.TempPathFactory,
+                              monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every test runs in a scratch folder, so nothing a command writes by default (the
+    current folder) lands in the repository."""
+    monkeypatch.chdir(tmp_path_factory.mktemp("cwd"))

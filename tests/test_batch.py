@@ -239,3 +239,14 @@ def test_project_globs_stay_within_a_folder_unless_doubled(tmp_path):
     top, deep = settings(tmp_path / "top.svg"), settings(tmp_path / "sub" / "deep.svg")
     assert "5" in top["tension"].split()[1] and "(not" in deep["tension"]
     assert "50" in deep["width-mm"] and "(not" in top["width-mm"]
+
+
+def test_check_names_needles_where_the_plan_puts_them(golden, tmp_path):
+    path = golden / "horizontal-mountain.chart.json"
+    doc = json.loads(path.read_text())
+    row = doc["stitches"][20]
+    doc["stitches"][20] = row[:7] + "k" + row[8:]
+    path.write_text(json.dumps(doc))
+    result = run("check", golden, PATTERNS / "horizontal-mountain.svg", "-g", "3.2x4.1",
+                 "--first-needle", "R40", "-o", tmp_path / "diffs", "-q")
+    assert "row 21, stitch 8, needle R33: knit -> purl" in result.output

@@ -60,7 +60,10 @@ class CheckWork:
             result.extra = {"status": "same", "report": ""}
             return result
         picture = Path(self.output_dir) / job.subdir / f"{job.stem}.diff.png"
-        report = diff.report(str(job.source))
+        from .machine import load_machine
+
+        report = diff.report(str(job.source), first_needle=job.settings["first-needle"],
+                             needles=load_machine(job.settings["machine"]).needles)
         try:
             write_bytes(picture, render_diff_png(diff))
             report += f"\n  changed cells drawn in {picture}"

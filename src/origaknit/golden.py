@@ -57,13 +57,15 @@ class ChartDiff:
                         cell_label(*now, with_unit=unit_only)))
         return out
 
-    def report(self, name: str, limit: int = 20) -> str:
+    def report(self, name: str, limit: int = 20, *, first_needle: str | None = None,
+               needles: int = 200) -> str:
+        """The changes for people; needles are named as the plan places the chart."""
         lines = [f"{name}: chart changed"]
         lines.extend(f"  {note}" for note in self.notes)
         cells = self.cells()
         if cells:
             lines[0] += f" ({len(cells)} cell{'s' if len(cells) != 1 else ''})"
-            placement = _placement(self.now)
+            placement = _placement(self.now, first_needle, needles)
             for row, stitch, was, now in cells[:limit]:
                 needle = f", needle {placement.needle(stitch)}" if placement else ""
                 lines.append(f"  row {row}, stitch {stitch}{needle}: {was} -> {now}")
@@ -77,9 +79,10 @@ class ChartDiff:
         return "\n".join(lines)
 
 
-def _placement(chart: Chart) -> Placement | None:
+def _placement(chart: Chart, first_needle: str | None = None,
+               needles: int = 200) -> Placement | None:
     try:
-        return Placement.centred(chart.width)
+        return Placement.centred(chart.width, needles, first_needle)
     except Exception:  # noqa: BLE001 - a chart wider than the bed still gets a report
         return None
 

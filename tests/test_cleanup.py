@@ -52,3 +52,29 @@ def test_zero_length_edges_after_snapping_are_dropped():
 def test_a_clean_pattern_reports_nothing():
     cleaned, report = clean(square((0, 50, 100, 50, "M")))
     assert report.lines() == () and len(cleaned.creases) == 5
+
+
+def test_dashed_pieces_with_gaps_are_one_crease_but_not_across_other_creases():
+    dashes = [(x, 50, x + 4, 50, "V") for x in range(0, 100, 6)]  # 4 mm dashes, 2 mm gaps
+    cleaned, report = clean(pattern(*dashes))
+    assert len([c for c in cleaned.creases if c.assignment == "V"]) == 1
+    chart = origaknit.compile(pattern(*dashes), "1x1")
+    assert (chart.stitches == "t").sum(axis=1).max() == 10  # the whole band, not 2/3 of it
+    alternating = [(x, 50, x + 10, 50, "M" if (x // 10) % 2 == 0 else "V")
+                   for x in range(0, 100, 10)]
+    cleaned, report = clean(pattern(*alternating))
+    assert len([c for c in cleaned.creases if c.assignment in "MV"]) == 10
+    assert not any("same line" in w for w in cleaned.warnings)
+
+
+def test_float_noise_does_not_step_a_crease_on_a_cell_boundary():
+    # 150 mm at 3.2 x 4.1: y = 75 mm falls exactly on a row boundary; ORIPA-like noise of
+    # 1e-14 (or a 2e-9 mm slope) must not split the row in two
+    from origaknit.model import CreasePattern
+
+    border = [(0, 0, 150, 0), (150, 0, 150, 150), (150, 150, 0, 150), (0, 150, 0, 0)]
+    noisy = CreasePattern.from_segments(border + [(0, 75 - 1e-14, 150, 75 + 2e-9)],
+                                        ["B"] * 4 + ["M"])
+    chart = origaknit.compile(noisy, "3.2x4.1")
+    rows = {int(r) for r in np.argwhere(chart.stitches == "p")[:, 0]}
+    assert len(rows) == 1

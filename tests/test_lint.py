@@ -76,3 +76,24 @@ def test_lint_exit_status_counts_only_errors(tmp_path):
 def test_pattern_builder_round_trip_for_vertices():
     p = CreasePattern.from_segments([(0, 0, 1, 0)], ["M"])
     assert interior_vertices(p) == []
+
+
+def test_lint_sizes_the_pattern_and_reports_sheet_errors(tmp_path):
+    unit = write(tmp_path, "u.fold", '{"vertices_coords": [[0,0],[1,0],[1,1],[0,1],[0,0.5],'
+                 '[1,0.5]], "edges_vertices": [[0,1],[1,5],[5,2],[2,3],[3,4],[4,0],[4,5]], '
+                 '"edges_assignment": ["B","B","B","B","B","B","M"]}')
+    sized = run("lint", unit, "--width-mm", "100", "-g", "3.2x4.1")
+    assert sized.exit_code == 0 and "shorter than one stitch" not in sized.output
+    unsized = run("lint", unit)
+    assert "no physical units" in unsized.output
+    cut = write(tmp_path, "cut.fold", '{"frame_unit": "mm", "vertices_coords": [[0,0],[40,0],'
+                '[40,40],[0,40],[10,20],[30,20]], "edges_vertices": [[0,1],[1,2],[2,3],[3,0],'
+                '[4,5]], "edges_assignment": ["B","B","B","B","C"]}')
+    result = run("lint", cut)
+    assert result.exit_code == 1 and "error: cut (C) inside the sheet" in result.output
+
+
+def test_flip_with_mirror_is_a_usage_error(tmp_path):
+    result = run("compile", PATTERNS / "slash-valley.svg", "-g", "3.2x4.1", "--flip",
+                 "--mirror", "-o", tmp_path)
+    assert result.exit_code == 2 and "not both" in result.output

@@ -193,3 +193,11 @@ def test_stroked_circles_are_ignored_with_a_warning():
     p = parse_svg(svg('<circle cx="5" cy="5" r="3" stroke="red"/>'
                       '<line x1="0" y1="0" x2="9" y2="0" stroke="red"/>'))
     assert len(p.creases) == 1 and any("circle" in w for w in p.warnings)
+
+
+def test_use_of_a_symbol_takes_its_viewbox_and_the_use_size():
+    body = ('<defs><symbol id="s" viewBox="0 0 10 10"><line x1="0" y1="5" x2="10" y2="5" '
+            'stroke="red"/></symbol></defs><use href="#s" x="0" y="0" width="100" '
+            'height="100"/>')
+    p = parse_svg(svg(body))
+    assert p.creases[0].length == pytest.approx(100.0)

@@ -20,6 +20,13 @@ from .model import Crease, CreasePattern
 SNAP_TOLERANCE = 1e-4
 #: A crease end this close (relative) short of a vertex, on the crease's line, reaches it.
 EXTEND_TOLERANCE = 2e-3
+#: Collinear pieces of one assignment with gaps up to this (relative) between them are one
+#: crease drawn dashed (expanded dashes from a drawing program).
+GAP_TOLERANCE = 3e-2
+#: Coordinates are rounded to this fraction of the size, and creases within this slope of an
+#: axis are made exactly straight: float noise (ORIPA writes 1e-14) must not decide which
+#: side of a cell boundary a crease falls on.
+NOISE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -51,7 +58,7 @@ def clean(pattern: CreasePattern) -> tuple[CreasePattern, CleanupReport]:
         return pattern, CleanupReport()
     xmin, ymin, xmax, ymax = pattern.bounds()
     size = max(xmax - xmin, ymax - ymin, 1e-12)
-    xy = pattern.coords()
+    xy = _denoise(pattern.coords(), size)
     ends = xy.reshape(-1, 2)
     snapped_ends, snapped = _snap(ends, SNAP_TOLERANCE * size)
     xy = snapped_ends.reshape(-1, 4)
@@ -65,6 +72,33 @@ def clean(pattern: CreasePattern) -> tuple[CreasePattern, CleanupReport]:
     moved = CreasePattern(creases, pattern.name, pattern.physical, pattern.warnings)
     merged, pieces, into = _merge(moved)
     return merged, CleanupReport(snapped, extended, int((~keep).sum()), pieces, into)
+
+
+def denoise(pattern: CreasePattern) -> CreasePattern:
+    """The pattern with float noise taken out, at its final size (see :data:`NOISE`)."""
+    if not pattern.creases:
+        return pattern
+    xmin, ymin, xmax, ymax = pattern.bounds()
+    xy = _denoise(pattern.coords(), max(xmax - xmin, ymax - ymin, 1e-12))
+    creases = tuple(
+        Crease(float(a), float(b), float(c), float(d), k.assignment, k.source, k.fold_angle)
+        for (a, b, c, d), k in zip(xy.tolist(), pattern.creases, strict=True)
+    )
+    return CreasePattern(creases, pattern.name, pattern.physical, pattern.warnings)
+
+
+def _denoise(xy: np.ndarray, size: float) -> np.ndarray:
+    """Near-axis creases made exactly straight, then every coordinate rounded to the noise."""
+    xy = xy.copy()
+    dx, dy = xy[:, 2] - xy[:, 0], xy[:, 3] - xy[:, 1]
+    flat = (np.abs(dy) <= NOISE * size * 1e2) & (np.abs(dx) > 0)
+    upright = (np.abs(dx) <= NOISE * size * 1e2) & (np.abs(dy) > 0)
+    y = (xy[flat, 1] + xy[flat, 3]) / 2
+    xy[flat, 1] = xy[flat, 3] = y
+    x = (xy[upright, 0] + xy[upright, 2]) / 2
+    xy[upright, 0] = xy[upright, 2] = x
+    digits = max(0, -math.floor(math.log10(NOISE * size)))
+    return np.round(xy, digits)  # decimal rounding: 50.0 stays exactly 50.0
 
 
 def _snap(points: np.ndarray, tol: float) -> tuple[np.ndarray, int]:
@@ -143,6 +177,7 @@ def _merge(pattern: CreasePattern) -> tuple[CreasePattern, int, int]:
         return pattern, 0, 0
     xmin, ymin, xmax, ymax = pattern.bounds()
     tol = RELATIVE_TOLERANCE * max(xmax - xmin, ymax - ymin, 1e-12)
+    gap = GAP_TOLERANCE * max(xmax - xmin, ymax - ymin, 1e-12)
     keyed = []
     for index, c in enumerate(creases):
         dx, dy = c.x2 - c.x1, c.y2 - c.y1
@@ -185,9 +220,15 @@ def _merge(pattern: CreasePattern) -> tuple[CreasePattern, int, int]:
         joined: dict[str, list[tuple[float, float, list[int]]]] = {}
         for letter, items in spans.items():
             items.sort()
+            others = [(lo, hi) for other, its in spans.items() if other != letter
+                      for lo, hi, _ in its]
             runs: list[tuple[float, float, list[int]]] = []
             for lo, hi, index in items:
-                if runs and lo <= runs[-1][1] + tol:
+                reach = tol
+                if runs and letter in ("M", "V") and lo - runs[-1][1] <= gap and not any(
+                        a < lo - tol and b > runs[-1][1] + tol for a, b in others):
+                    reach = gap  # a dashed crease: nothing else lies in the gap
+                if runs and lo <= runs[-1][1] + reach:
                     runs[-1] = (runs[-1][0], max(runs[-1][1], hi), runs[-1][2] + [index])
                 else:
                     runs.append((lo, hi, [index]))

@@ -130,6 +130,9 @@ def _jobs(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bo
             s = job.settings
             if s["width-mm"] is not None and s["scale"] is not None:
                 raise click.UsageError(f"{job.source}: give --width-mm or --scale, not both")
+            if s["flip"] and s["mirror"]:
+                raise click.UsageError(f"{job.source}: give --flip or --mirror, not both (together "
+                                       "they only swap mountains and valleys in place)")
             if s["gauge"] is None:
                 raise click.UsageError(
                     f"{job.source}: no gauge: give --gauge SxR (e.g. 3.2x4.1, from a swatch) "
@@ -457,6 +460,7 @@ def lint_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
     make compile fail or knit a wrong chart."""
     import json
 
+    from .cleanup import clean
     from .errors import OrigaknitError
     from .gauge import Gauge
     from .io import read_pattern
@@ -468,7 +472,15 @@ def lint_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
         findings: list[Finding] = []
         try:
             parsed = read_pattern(pattern, convention=convention)
-            findings = lint(parsed, Gauge.parse(gauge) if gauge else None)
+            if parsed.physical or width_mm or scale:
+                from .compiler import _sized
+
+                parsed, _ = _sized(clean(parsed)[0], width_mm, scale)  # lint in mm
+            else:
+                findings.append(Finding("warning", "units",
+                                        "the file has no physical units: sizes below are in "
+                                        "file units (give --width-mm or --scale)"))
+            findings += lint(parsed, Gauge.parse(gauge) if gauge else None)
             if gauge:
                 from .compiler import compile as compile_pattern
 

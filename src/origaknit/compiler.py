@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 
 from .chart import Chart, Join
-from .cleanup import clean
+from .cleanup import clean, denoise
 from .errors import FitError, PatternError, UsageError
 from .gauge import Gauge
 from .grid import Grid
@@ -57,8 +57,8 @@ def compile(  # noqa: A001 - the library's verb; shadowing the builtin is delibe
         label = str(source)
     clock.lap("read")
     if flip and mirror:
-        raise UsageError("--flip and --mirror together are the sheet turned over top to "
-                         "bottom; give one of them")
+        raise UsageError("give flip or mirror, not both (together they only swap mountains "
+                         "and valleys in place)")
     if flip or mirror:
         pattern = pattern.reflected(turn_over=flip)
     pattern, report = clean(pattern)
@@ -136,11 +136,11 @@ def _sized(pattern: CreasePattern, width_mm: float | None,
     if not (xmax - xmin < MAX_SHEET_MM and ymax - ymin < MAX_SHEET_MM) and width_mm is None:
         raise FitError(f"the pattern is {(xmax - xmin) / 1000:.3g} x {(ymax - ymin) / 1000:.3g} m: "
                        "check the file's units, or size it with --width-mm")
-    sheet = find_sheet(pattern)
     if width_mm is not None:
-        pattern = pattern.scaled(width_mm / sheet.width_mm)
-        sheet = find_sheet(pattern)
-    return pattern, sheet
+        pattern = pattern.scaled(width_mm / find_sheet(pattern).width_mm)
+    # in mm at the final size: noise must not decide a cell boundary
+    pattern = denoise(pattern)
+    return pattern, find_sheet(pattern)
 
 
 def _check_fit(grid: Grid, sheet: Sheet, gauge: Gauge, machine: str) -> None:

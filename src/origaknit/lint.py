@@ -78,8 +78,12 @@ def interior_vertices(pattern: CreasePattern) -> list[Vertex]:
     unique = np.unique(np.round(candidates / tol).astype(np.int64), axis=0, return_index=True)[1]
     try:
         boundary = find_sheet(pattern).polygon.boundary
-    except OrigaknitError:
-        boundary = None
+    except OrigaknitError:  # no sheet: stay off the outline edges all the same
+        from shapely.geometry import MultiLineString
+
+        edges = [((c.x1, c.y1), (c.x2, c.y2)) for c in pattern.creases
+                 if c.assignment in ("B", "C", "J")]
+        boundary = MultiLineString(edges) if edges else None
     out = []
     for x, y in candidates[np.sort(unique)].tolist():
         point = Point(x, y)
@@ -121,6 +125,12 @@ def lint(pattern: CreasePattern, gauge: Gauge | None = None,
     rules = rules or load_rules()
     pattern, _ = clean(pattern)
     findings: list[Finding] = []
+    from .sheet import find_sheet
+
+    try:
+        find_sheet(pattern)  # an inner cut, no area: compile would refuse it
+    except OrigaknitError as exc:
+        findings.append(Finding("error", "sheet", exc.message))
     for vertex in interior_vertices(pattern):
         letters = {a for _, a in vertex.folds}
         if letters - {"M", "V"}:

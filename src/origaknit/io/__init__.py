@@ -18,6 +18,17 @@ from .limits import check_size
 READERS = {".svg": "svg", ".fold": "fold", ".cp": "cp", ".opx": "opx"}
 
 
+#: Coordinates beyond this (in the file's units, after its own scaling) are not a drawing.
+MAX_COORDINATE = 1e12
+
+
+def _check_magnitude(pattern: CreasePattern) -> None:
+    xmin, ymin, xmax, ymax = pattern.bounds()
+    if max(abs(xmin), abs(ymin), abs(xmax), abs(ymax)) > MAX_COORDINATE:
+        raise PatternError(f"coordinates beyond {MAX_COORDINATE:g}: this is not a drawing at "
+                           "any sensible scale; check the file's units")
+
+
 def read_pattern(path: str | Path, *, convention: str = "origaknit") -> CreasePattern:
     """Read a crease pattern, choosing the reader by file extension.
 
@@ -47,16 +58,17 @@ def read_pattern(path: str | Path, *, convention: str = "origaknit") -> CreasePa
         if kind == "svg":
             from .svg import parse_svg
 
-            return parse_svg(data, name=path.name, convention=convention)
-        if kind == "fold":
+            pattern = parse_svg(data, name=path.name, convention=convention)
+        elif kind == "fold":
             from .fold import parse_fold
 
-            return parse_fold(data, name=path.name)
-        from .oripa import parse_cp, parse_opx
+            pattern = parse_fold(data, name=path.name)
+        else:
+            from .oripa import parse_cp, parse_opx
 
-        if kind == "cp":
-            return parse_cp(data, name=path.name)
-        return parse_opx(data, name=path.name)
+            pattern = (parse_cp if kind == "cp" else parse_opx)(data, name=path.name)
+        _check_magnitude(pattern)
+        return pattern
     except PatternError as exc:
         if exc.source is None:
             exc.source = str(path)

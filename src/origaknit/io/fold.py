@@ -226,6 +226,7 @@ def parse_fold(data: bytes, *, name: str = "pattern.fold",
     edges_field = frame.field("edges_vertices")
     creases: list[Crease] = []
     sign_warnings: list[int] = []
+    zero_length: list[int] = []
     for index, edge in enumerate(edges):
         if (not isinstance(edge, list) or len(edge) != 2
                 or not all(isinstance(v, int) and not isinstance(v, bool) for v in edge)):
@@ -244,11 +245,16 @@ def parse_fold(data: bytes, *, name: str = "pattern.fold",
             sign_warnings.append(index)
         (x1, y1), (x2, y2) = points[a], points[b]
         if x1 == x2 and y1 == y2:
+            zero_length.append(index)
             continue
         creases.append(Crease(x1 * factor, y1 * factor, x2 * factor, y2 * factor, letter,
                               f"edge {index}", angle))
     if not creases:
         raise PatternError("no creases found (edges_vertices is empty)")
+    if zero_length:
+        listed = ", ".join(f"edge {i}" for i in zero_length[:5])
+        more = " ..." if len(zero_length) > 5 else ""
+        warnings.append(f"{len(zero_length)} zero-length edge(s) dropped: {listed}{more}")
     if sign_warnings:
         listed = ", ".join(f"edge {i}" for i in sign_warnings[:5])
         more = " ..." if len(sign_warnings) > 5 else ""

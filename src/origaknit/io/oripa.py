@@ -43,6 +43,13 @@ def _pattern(creases: list[Crease], name: str, warnings: list[str]) -> CreasePat
     return CreasePattern(moved, name=name, physical=False, warnings=tuple(warnings))
 
 
+def _zero_length_note(names: list[str]) -> list[str]:
+    if not names:
+        return []
+    listed = ", ".join(names[:5]) + (" ..." if len(names) > 5 else "")
+    return [f"{len(names)} zero-length line(s) dropped: {listed}"]
+
+
 def parse_cp(data: bytes, *, name: str = "pattern.cp") -> CreasePattern:
     """Parse a ``.cp`` file: one ``type x1 y1 x2 y2`` line per crease.
 
@@ -55,6 +62,7 @@ def parse_cp(data: bytes, *, name: str = "pattern.cp") -> CreasePattern:
     JSON under ``.cp`` until 2023): it is read as FOLD, with U as that editor's "unfolded".
     """
     check_size(len(data))
+    zero_length: list[str] = []
     if b"\x00" in data:
         raise PatternError("not an ORIPA .cp file: it is binary, not text")
     try:
@@ -96,6 +104,7 @@ def parse_cp(data: bytes, *, name: str = "pattern.cp") -> CreasePattern:
             bad.append(f"line {number} ({problem})")
             continue
         if (x1, y1) == (x2, y2):
+            zero_length.append(f"line {number}")
             continue
         creases.append(Crease(x1, y1, x2, y2, CP_TYPES.get(kind, "F"), f"line {number}"))
     if bad:
@@ -105,7 +114,7 @@ def parse_cp(data: bytes, *, name: str = "pattern.cp") -> CreasePattern:
             "or delete them (blank lines and lines starting with # or // are skipped)"
         )
     check_segments(len(creases))
-    return _pattern(creases, name, [])
+    return _pattern(creases, name, _zero_length_note(zero_length))
 
 
 def _text(proxy: Element, prop: str) -> str | None:
@@ -147,6 +156,7 @@ def parse_opx(data: bytes, *, name: str = "pattern.opx") -> CreasePattern:
     all and reads as 0. Lines are named by their ``<void index="N">`` (``line 3``).
     """
     root = parse_xml(data, "ORIPA .opx file")
+    zero_length: list[str] = []
     if root.tag != "java":
         raise PatternError(f"not an ORIPA .opx file (root element is <{root.tag}>, not <java>)")
     creases: list[Crease] = []
@@ -161,9 +171,10 @@ def parse_opx(data: bytes, *, name: str = "pattern.opx") -> CreasePattern:
             count += 1
             kind, x1, y1, x2, y2 = _line(child, source)
             if (x1, y1) == (x2, y2):
+                zero_length.append(source)
                 continue
             creases.append(Crease(x1, y1, x2, y2, OPX_TYPES.get(kind, "F"), source))
     if count == 0:
         raise PatternError(f"no creases found (no {_LINE_CLASS} lines in the file)")
     check_segments(count)
-    return _pattern(creases, name, [])
+    return _pattern(creases, name, _zero_length_note(zero_length))

@@ -406,8 +406,23 @@ def _walk_use(elem: Element, matrix: Affine, style: dict[str, str], ctx: _Contex
                            "(<use> references included)")
     inherited = {k: v for k, v in style.items() if k in _INHERITED}
     if _local(target.tag) == "symbol":
+        place = matrix @ _translate(x, y)
+        viewbox = _numbers(target.get("viewBox"))
+        if len(viewbox) == 4 and viewbox[2] > 0 and viewbox[3] > 0:
+            # the <use>'s width and height are the symbol's viewport (default: its viewBox)
+            vx, vy, vw, vh = viewbox
+
+            def size(name: str, default: float) -> float:
+                text = elem.get(name)
+                return default if not text or text.strip().endswith("%") else \
+                    _number(elem, name)
+
+            sx, sy = size("width", vw) / vw, size("height", vh) / vh
+            if "none" not in (target.get("preserveAspectRatio") or ""):
+                sx = sy = min(sx, sy)
+            place = place @ np.diag([sx, sy, 1.0]) @ _translate(-vx, -vy)
         for child in target:
-            _walk(child, matrix @ _translate(x, y), inherited, ctx)
+            _walk(child, place, inherited, ctx)
     else:
         _walk(target, matrix @ _translate(x, y), inherited, ctx)
     ctx.use_depth -= 1

@@ -93,7 +93,8 @@ CASES = [
     Case("origaknit/twin-oripa-old-layout.opx", size="48x62"),
     Case("origaknit/twin-oripa-export.svg", size="48x62"),
     Case("origaknit/rabbit-ear-export.svg", RE, "48x62"),
-    Case("origaknit/rabbit-ear-export.svg", refused="unknown stroke colour(s) #dc143c (path 1); "
+    Case("origaknit/rabbit-ear-export.svg",
+         refused="unknown stroke colour(s) #dc143c (path 1; nearest #ff0000 = M, 72 away); "
          "#4169e1 (path 2); convention origaknit knows"),
     Case("origaknit/custom-palette.svg", PALETTE, "48x62"),
     Case("origaknit/print-twin.svg", "print", "48x62"),

@@ -12,7 +12,7 @@ import math
 import re
 import warnings as pywarnings
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from xml.etree.ElementTree import Element
 
 import numpy as np
@@ -246,6 +246,8 @@ class _Context:
     visited: int = 0
     #: indices into ``creases`` of strokes assigned by being solid (``print``'s outline)
     solid: list[int] | None = None
+    #: elements with curves, flattened (one warning lists them all)
+    curved: list[str] = field(default_factory=list)
 
 
 def _element_style(elem: Element, rules: list[_Rule]) -> dict[str, str]:
@@ -339,10 +341,24 @@ def _path_polylines(d: str, name: str, ctx: _Context) -> Iterator[list[complex]]
     if current:
         yield current
     if curved:
-        ctx.warnings.append(
-            f"{name}: {curved} curved segment(s) flattened into straight pieces; curved creases "
-            "cannot be knitted as straight stitch lines"
-        )
+        start = path[0].start
+        ctx.curved.append(f"{name} (from {start.real:.1f}, {start.imag:.1f})")
+
+
+def _nearest_hint(convention: Convention, color: str) -> str:
+    """``; nearest red #ff0000 = M`` for a colour just outside the tolerance."""
+    try:
+        rgb = parse_color(color)
+    except ValueError:
+        return ""
+    if rgb is None or not convention.colors:
+        return ""
+    ref, letter = min(convention.colors,
+                      key=lambda c: sum((a - b) ** 2 for a, b in zip(rgb, c[0], strict=True)))
+    distance = sum((a - b) ** 2 for a, b in zip(rgb, ref, strict=True)) ** 0.5
+    if distance > 2 * convention.tolerance:
+        return ""
+    return f"; nearest {format_color(ref)} = {letter}, {distance:.0f} away"
 
 
 def _walk(elem: Element, matrix: Affine, inherited: dict[str, str], ctx: _Context) -> None:
@@ -611,9 +627,17 @@ def parse_svg(data: bytes, *, name: str = "pattern.svg",
     with np.errstate(all="ignore"):  # absurd sizes overflow: refused below as not finite
         matrix = _root_matrix(root, ctx.warnings)
         _walk(root, matrix, {}, ctx)
+    if ctx.curved:
+        listed = ", ".join(ctx.curved[:5]) + (f" and {len(ctx.curved) - 5} more"
+                                              if len(ctx.curved) > 5 else "")
+        ctx.warnings.append(
+            f"{len(ctx.curved)} element(s) with curves flattened into straight pieces within "
+            f"{CURVE_TOLERANCE_MM} mm (curved creases cannot be knitted as straight stitch "
+            f"lines): {listed}")
     if ctx.unknown:
         listed = "; ".join(
-            f"{color} ({', '.join(names[:3])}{' ...' if len(names) > 3 else ''})"
+            f"{color} ({', '.join(names[:3])}{' ...' if len(names) > 3 else ''}"
+            f"{_nearest_hint(ctx.convention, color)})"
             for color, names in ctx.unknown.items()
         )
         raise PatternError(

@@ -165,11 +165,6 @@ RELATIVE_TOLERANCE = 1e-5
 ANGLE_TOLERANCE = 1e-5
 
 
-def merge_collinear(pattern: CreasePattern) -> CreasePattern:
-    """The pattern with collinear, touching or overlapping pieces of one assignment merged."""
-    return _merge(pattern)[0]
-
-
 def _merge(pattern: CreasePattern) -> tuple[CreasePattern, int, int]:
     """(merged pattern, pieces that were merged, creases they became)."""
     creases = list(pattern.creases)

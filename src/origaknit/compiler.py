@@ -45,6 +45,9 @@ def compile(  # noqa: A001 - the library's verb; shadowing the builtin is delibe
     """
     clock = _Clock(timings)
     gauge = Gauge.parse(gauge)
+    if flip and mirror:
+        raise UsageError("give flip or mirror, not both (together they only swap mountains "
+                         "and valleys in place)")
     table = rules if isinstance(rules, Rules) else load_rules(rules)
     if isinstance(source, CreasePattern):
         pattern, name = source, source.name
@@ -56,9 +59,6 @@ def compile(  # noqa: A001 - the library's verb; shadowing the builtin is delibe
         name = Path(source).name
         label = str(source)
     clock.lap("read")
-    if flip and mirror:
-        raise UsageError("give flip or mirror, not both (together they only swap mountains "
-                         "and valleys in place)")
     if flip or mirror:
         pattern = pattern.reflected(turn_over=flip)
     pattern, report = clean(pattern)

@@ -22,8 +22,9 @@ from .stitching import classify
 
 #: A crease within this many degrees of an orientation threshold could rasterize either way.
 THRESHOLD_MARGIN_DEG = 2.0
-#: Vertices and sums are compared with these tolerances (relative size, degrees).
-VERTEX_TOLERANCE = 1e-6
+#: Vertices within this fraction of the pattern's size are one vertex.
+VERTEX_TOLERANCE = 1e-5
+#: Kawasaki's sums are compared within this many degrees.
 ANGLE_TOLERANCE_DEG = 0.01
 
 
@@ -59,7 +60,7 @@ def interior_vertices(pattern: CreasePattern) -> list[Vertex]:
     if not folds:
         return []
     xmin, ymin, xmax, ymax = pattern.bounds()
-    tol = 1e-5 * max(xmax - xmin, ymax - ymin, 1e-12)
+    tol = VERTEX_TOLERANCE * max(xmax - xmin, ymax - ymin, 1e-12)
     xy = np.array([(c.x1, c.y1, c.x2, c.y2) for c in folds])
     lines = [LineString([(c.x1, c.y1), (c.x2, c.y2)]) for c in folds]
     tree = shapely.STRtree(lines)

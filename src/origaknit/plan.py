@@ -248,10 +248,8 @@ class _Builder:
                     if edge_new == edge_old:
                         continue
                     grow = edge_new < edge_old if kind == "lo" else edge_new > edge_old
-                    span = (range(edge_new, edge_old) if kind == "lo" else
-                            range(edge_old + 1, edge_new + 1)) if grow else \
-                        (range(edge_old, edge_new) if kind == "lo" else
-                         range(edge_new + 1, edge_old + 1))
+                    a, b = sorted((edge_new, edge_old))  # the stitches that come or go
+                    span = range(a, b) if kind == "lo" else range(a + 1, b + 1)
                     needles = [self.needle(s) for s in span]
                     op = "increase" if grow else "decrease"
                     p.operations.append({"kind": op, "when": "before", "side": side,

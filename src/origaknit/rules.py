@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, lru_cache
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -48,7 +48,9 @@ def _default_rules() -> Rules:
     return _validate(_default_table(), "built-in rules", "default")
 
 
+@cache
 def _default_table() -> dict[str, Any]:
+    """The shipped table, parsed once; read only (merging builds new mappings)."""
     text = resources.files("origaknit").joinpath("data/rules.yaml").read_text("utf-8")
     return yaml.safe_load(text)
 
@@ -73,15 +75,20 @@ def load_rules(path: str | Path | None = None) -> Rules:
     """The shipped table, with the user's file (if any) laid over it key by key."""
     if path is None:
         return _default_rules()
-    table = _default_table()
-    where = "built-in rules"
-    name = "default"
-    if path is not None:
-        where = str(path)
-        user = read_mapping(path, "rules file", RulesError)
-        table = _merge(table, user, _SCHEMA, "", where)
-        name = Path(path).name
-    return _validate(table, where, name)
+    try:
+        stat = Path(path).stat()
+    except OSError:
+        stat = None
+    if stat is None:
+        return _user_rules(str(path), 0, -1)  # reports the missing file
+    return _user_rules(str(path), stat.st_mtime_ns, stat.st_size)
+
+
+@lru_cache(maxsize=16)
+def _user_rules(path: str, mtime_ns: int, size: int) -> Rules:
+    """Cached per file version, so a batch reads a rules file once, and an edit is seen."""
+    user = read_mapping(path, "rules file", RulesError)
+    return _validate(_merge(_default_table(), user, _SCHEMA, "", path), path, Path(path).name)
 
 
 def _validate(table: dict[str, Any], where: str, name: str) -> Rules:

@@ -305,8 +305,7 @@ class _Writer:
             f"{self._block_needles(b)} {YARN_WORDS[b.yarn]} (ball {b.ball})" for b in blocks)
 
     def _block_needles(self, b: Any) -> str:
-        a, c = self.plan.needle(b.end), self.plan.needle(b.start)
-        return a if a == c else f"{a}-{c}"
+        return self.plan.span(b.start, b.end)
 
     def _row(self, p: Pass, change: list[str]) -> list[str]:
         end_side = "left" if p.start_side == "right" else "right"

@@ -112,13 +112,12 @@ def render_diff_png(diff: ChartDiff) -> bytes:
     """The current chart with changed cells outlined in magenta and the rest faded."""
     from PIL import Image
 
-    from .emit.png import render_png
+    from .emit.png import render_image
 
     count = int(diff.changed.sum())
     note = (f"changes against the golden chart: {count} cell{'s' if count != 1 else ''} "
             "outlined in magenta; unchanged cells faded")
-    image = Image.open(io.BytesIO(render_png(diff.now, note)))
-    x0, y0, c, w, h = (int(v) for v in image.text["origaknit"].split(","))
+    image, (x0, y0, c, w, h) = render_image(diff.now, note)
     pixels = np.asarray(image.convert("RGB")).astype(np.float32)
     body = pixels[y0:y0 + h * c, x0:x0 + w * c]
     keep = np.repeat(np.repeat(diff.changed[::-1], c, axis=0), c, axis=1)[..., None]

@@ -134,7 +134,19 @@ def _body(chart: Chart, c: int) -> np.ndarray:
 
 
 def render_png(chart: Chart, note: str | None = None) -> bytes:
-    """The chart picture; ``note`` adds a third title line (a diff's legend, say)."""
+    """The chart picture as PNG bytes, its layout in the ``origaknit`` text chunk."""
+    canvas, layout = render_image(chart, note)
+    info = PngImagePlugin.PngInfo()
+    info.add_text("origaknit", ",".join(str(v) for v in layout))
+    buffer = io.BytesIO()
+    canvas.save(buffer, format="PNG", pnginfo=info, optimize=False, compress_level=6)
+    return buffer.getvalue()
+
+
+def render_image(chart: Chart, note: str | None = None) -> tuple[Image.Image,
+                                                                   tuple[int, ...]]:
+    """The chart picture and its layout ``(x0, y0, cell, stitches, rows)``, for the PNG and
+    for pictures built on it (preview, diff). ``note`` adds a title line."""
     c = cell_size(chart)
     w, h = chart.width, chart.height
     font = _font(max(9, min(c - 2, 14)))
@@ -198,8 +210,4 @@ def render_png(chart: Chart, note: str | None = None) -> bytes:
         kx += sw + 6
         draw.text((kx, ky + 16), label, fill=INK, font=font, anchor="lm")
         kx += int(font.getlength(label)) + 16
-    info = PngImagePlugin.PngInfo()
-    info.add_text("origaknit", f"{x0},{y0},{c},{w},{h}")
-    buffer = io.BytesIO()
-    canvas.save(buffer, format="PNG", pnginfo=info, optimize=False, compress_level=6)
-    return buffer.getvalue()
+    return canvas, (x0, y0, c, w, h)

@@ -8,7 +8,7 @@ import math
 from PIL import Image, ImageDraw
 
 from ..chart import Chart
-from .png import INK, PAPER, _font, render_png
+from .png import INK, PAPER, _font, render_image
 
 STYLE = {  # assignment -> (colour, dashed, width factor)
     "M": ((220, 30, 30), False, 1.0),
@@ -22,8 +22,7 @@ STYLE = {  # assignment -> (colour, dashed, width factor)
 
 
 def render_preview(chart: Chart) -> bytes:
-    chart_png = Image.open(io.BytesIO(render_png(chart)))
-    x0, y0, c, w, h = (int(v) for v in chart_png.text["origaknit"].split(","))
+    chart_png, (x0, y0, c, w, h) = render_image(chart)
     width_mm, height_mm = chart.sheet_mm
     sx = c * w / width_mm if width_mm else 1.0
     sy = c * h / height_mm if height_mm else 1.0

@@ -40,6 +40,11 @@ UNIT_NAMES = {
     NO_UNIT: "not part of a unit",
 }
 STITCH_CODES = tuple(STITCH_NAMES)
+
+
+def stitch_name(code: str) -> str:
+    """``left twist`` for ``l``: the name without its explanation."""
+    return STITCH_NAMES.get(code, code).split(" (")[0]
 FORMAT = "origaknit.chart"
 VERSION = 1
 
@@ -111,7 +116,7 @@ class Chart:
             raise IndexError(f"row {row}, stitch {stitch} is outside the {self.width} x "
                              f"{self.height} chart")
         code = str(self.stitches[row - 1, stitch - 1])
-        text = f"row {row}, stitch {stitch}: {STITCH_NAMES[code].split(' (')[0]}"
+        text = f"row {row}, stitch {stitch}: {stitch_name(code)}"
         if self.crease_index is not None:
             index = int(self.crease_index[row - 1, stitch - 1])
             if index >= 0:
@@ -128,9 +133,9 @@ class Chart:
                       "rows_per_cm": self.gauge.rows_per_cm},
             "size": {"stitches": self.width, "rows": self.height},
             "sheet_mm": {"width": round(self.sheet_mm[0], 3), "height": round(self.sheet_mm[1], 3)},
-            "stitches": _rows(self.stitches),
-            "yarns": _rows(self.yarns),
-            "units": _rows(self.units),
+            "stitches": rows_text(self.stitches),
+            "yarns": rows_text(self.yarns),
+            "units": rows_text(self.units),
             "joins": [
                 {"source": j.source,
                  "from": {"stitch": round(j.start[0], 3), "row": round(j.start[1], 3)},
@@ -228,7 +233,8 @@ def _join_key(chart: Chart) -> list[tuple[float, ...]]:
     return sorted(tuple(round(v, 3) for v in (*j.start, *j.end)) for j in chart.joins)
 
 
-def _rows(layer: np.ndarray) -> list[str]:
+def rows_text(layer: np.ndarray) -> list[str]:
+    """Each row of a (rows, stitches) layer of single characters as one string."""
     if layer.size == 0:
         return ["" for _ in range(layer.shape[0])]
     joined = np.ascontiguousarray(layer, dtype="<U1").view(f"<U{layer.shape[1]}")

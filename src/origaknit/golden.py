@@ -16,12 +16,9 @@ from . import chart as C
 from .chart import Chart
 from .placement import Placement
 
-_NAMES = {C.KNIT: "knit", C.PURL: "purl", C.TUCK: "tuck", C.LEFT_TWIST: "left twist",
-          C.RIGHT_TWIST: "right twist", C.NO_STITCH: "no stitch"}
-
 
 def cell_label(stitch: str, yarn: str, unit: str, *, with_unit: bool = False) -> str:
-    label = _NAMES.get(stitch, stitch)
+    label = C.stitch_name(stitch)
     if yarn == C.FUSIBLE:
         label += " + fusible"
     if with_unit and unit != C.NO_UNIT:

@@ -11,6 +11,7 @@ from .gauge import Gauge
 from .grid import Grid
 from .machine import load_machine
 from .model import ASSIGNMENT_NAMES
+from .rules import load_rules
 from .stitching import classify
 
 FORMATS = {".svg": "SVG", ".fold": "FOLD", ".cp": "ORIPA .cp", ".opx": "ORIPA .opx"}
@@ -38,7 +39,8 @@ def describe(path: str | Path, *, convention: str = "origaknit", gauge: str | No
     orientation: dict[str, dict[str, int]] = {}
     if folds:
         classes = classify(cleaned.coords()[[i for i, c in enumerate(cleaned.creases)
-                                             if c.assignment in ("M", "V")]], 22.5)
+                                             if c.assignment in ("M", "V")]],
+                           load_rules().straight_tolerance_deg)
         for cls, crease in zip(classes.tolist(), folds, strict=True):
             entry = orientation.setdefault(cls, {"mountain": 0, "valley": 0})
             entry["mountain" if crease.assignment == "M" else "valley"] += 1

@@ -127,6 +127,13 @@ class Plan:
         return json.dumps(self.to_dict(), indent=1, ensure_ascii=False) + "\n"
 
 
+def check_text(check: dict[str, Any]) -> str:
+    """``row 31 (R1-R24): message``: a feasibility check for people."""
+    needles = "-".join(dict.fromkeys(check["needles"]))
+    return f"row {check['row']}" + (f" ({needles})" if needles else "") + \
+        f": {check['message']}"
+
+
 def _pass_dict(plan: Plan, p: Pass) -> dict[str, Any]:
     lo, hi = p.in_work
     out: dict[str, Any] = {

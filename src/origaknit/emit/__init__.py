@@ -29,22 +29,16 @@ class Context:
     def plan(self, chart: Chart) -> Any:
         """The plan, once; its error-level checks refuse it (the chart cannot be knitted)."""
         if self._plan is None:
-            from ..plan import PlanError, build_plan
+            from ..plan import PlanError, build_plan, check_text
 
             plan = build_plan(chart, self.machine, first_needle=self.first_needle,
                               tension=self.tension)
             errors = [c for c in plan.checks if c["level"] == "error"]
             if errors:
-                listed = "; ".join(f"row {c['row']}"
-                                   + (f" ({'-'.join(dict.fromkeys(c['needles']))})"
-                                      if c["needles"] else "") + f": {c['message']}"
-                                   for c in errors[:3])
+                listed = "; ".join(check_text(c) for c in errors[:3])
                 more = f"; and {len(errors) - 3} more" if len(errors) > 3 else ""
                 raise PlanError(f"the plan fails {len(errors)} check(s): {listed}{more}")
-            self.notes = [f"plan: row {c['row']}"
-                          + (f" ({'-'.join(dict.fromkeys(c['needles']))})" if c["needles"]
-                             else "") + f": {c['message']}"
-                          for c in plan.checks]
+            self.notes = [f"plan: {check_text(c)}" for c in plan.checks]
             self._plan = plan
         return self._plan
 

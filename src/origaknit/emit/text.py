@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import chart as C
-from ..chart import Chart, describe_join, size_text
+from ..chart import Chart, describe_join, rows_text, size_text
 
 #: (glyph, meaning) in key order. Upper case marks the first cell of a 2-cell unit.
 GLYPHS = (
@@ -44,8 +44,7 @@ def render_text(chart: Chart) -> str:
     ]
     glyphs = glyph_layer(chart)
     digits = len(str(h))
-    rows = (np.ascontiguousarray(glyphs, dtype="<U1").view(f"<U{w}")[:, 0].tolist()
-            if w else [""] * h)
+    rows = rows_text(glyphs)
     for index in range(h - 1, -1, -1):
         number = str(index + 1).rjust(digits)
         lines.append(f"{number} {rows[index]} {number}")

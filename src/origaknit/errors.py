@@ -6,6 +6,11 @@ The CLI prints ``str(error)`` as a single line and exits with ``error.exit_statu
 from __future__ import annotations
 
 
+def listed(names: list[str], limit: int = 5) -> str:
+    """``a, b, c, d, e ...``: the first names of a long list, for a one-line message."""
+    return ", ".join(names[:limit]) + (" ..." if len(names) > limit else "")
+
+
 class OrigaknitError(Exception):
     """Anything origaknit refuses to do; the message is one line a user can act on."""
 

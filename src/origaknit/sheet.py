@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import PatternError
+from .errors import PatternError, listed
 from .model import Crease, CreasePattern
 
 OUTLINE_ASSIGNMENTS = ("B", "J", "C")
@@ -94,7 +94,7 @@ def _refuse_inner_cuts(creases: tuple[Crease, ...], region: object, size: float)
         if boundary.distance(mid) > tolerance and region.contains(mid):  # type: ignore[attr-defined]
             inner.append(crease.source)
     if inner:
-        names = ", ".join(inner[:5]) + (" ..." if len(inner) > 5 else "")
+        names = listed(inner)
         raise PatternError(
             f"cut (C) inside the sheet: {names}; slits need split knitting, which origaknit "
             "does not plan yet (mark it as a border of a separate piece, or remove it)"

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import chart as C
+from .errors import listed
 from .grid import Grid
 from .model import Crease, CreasePattern
 from .rules import Rules
@@ -102,7 +103,7 @@ def stitch_layers(pattern: CreasePattern, sheet: Sheet, grid: Grid, rules: Rules
 
     unassigned = [pattern.creases[i].source for i in np.flatnonzero(letters == "U")]
     if unassigned:
-        names = ", ".join(unassigned[:5]) + (" ..." if len(unassigned) > 5 else "")
+        names = listed(unassigned)
         warnings.append(f"{len(unassigned)} unassigned (U) crease(s) make no stitch: {names}")
 
     fold_ids = np.flatnonzero((letters == "M") | (letters == "V"))
@@ -111,7 +112,7 @@ def stitch_layers(pattern: CreasePattern, sheet: Sheet, grid: Grid, rules: Rules
     clipped, kept = clip_to_frame(xy[fold_ids], sheet.width_mm, sheet.height_mm)
     outside = [pattern.creases[i].describe() for i in fold_ids[~kept].tolist()]
     if outside:
-        names = ", ".join(outside[:5]) + (" ..." if len(outside) > 5 else "")
+        names = listed(outside)
         warnings.append(f"{len(outside)} crease(s) lie outside the sheet and make no stitch: "
                         f"{names}")
     xy = xy.copy()
@@ -217,7 +218,7 @@ def stitch_layers(pattern: CreasePattern, sheet: Sheet, grid: Grid, rules: Rules
     silent = [pattern.creases[i].describe() for i in fold_ids.tolist()
               if i not in claimed and wanted[np.searchsorted(fold_ids, i)] != "none"]
     if silent:
-        names = ", ".join(silent[:5]) + (" ..." if len(silent) > 5 else "")
+        names = listed(silent)
         warnings.append(
             f"{len(silent)} crease(s) cross no cell centre and make no stitch (shorter than a "
             f"stitch, or outside the sheet): {names}")
@@ -230,7 +231,7 @@ def stitch_layers(pattern: CreasePattern, sheet: Sheet, grid: Grid, rules: Rules
         made.update(np.unique(i[inside][hit]).tolist())
     lost = [pattern.creases[i].describe() for i in sorted(claimed - made)]
     if lost:
-        names = ", ".join(lost[:5]) + (" ..." if len(lost) > 5 else "")
+        names = listed(lost)
         warnings.append(f"{len(lost)} crease(s) lost every stitch (at intersections, or the "
                         f"chart is too small for their units) and stay knit: {names}")
     return Layers(layers[0], layers[1], layers[2], layers[3], tuple(warnings))
@@ -298,7 +299,7 @@ def _on_the_edge(pattern: CreasePattern, sheet: Sheet, fold_ids: np.ndarray,
     if not names:
         return []
     return [f"{len(names)} fold(s) run along the sheet's edge, where a stitch line cannot fold "
-            f"the fabric: {', '.join(names[:5])}" + (" ..." if len(names) > 5 else "")]
+            f"the fabric: {listed(names)}"]
 
 
 def _up(mask: np.ndarray) -> np.ndarray:

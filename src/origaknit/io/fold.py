@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import PatternError
+from ..errors import PatternError, listed
 from ..model import ASSIGNMENTS, Crease, CreasePattern
 from .limits import check_segments, check_size
 
@@ -252,14 +252,12 @@ def parse_fold(data: bytes, *, name: str = "pattern.fold",
     if not creases:
         raise PatternError("no creases found (edges_vertices is empty)")
     if zero_length:
-        listed = ", ".join(f"edge {i}" for i in zero_length[:5])
-        more = " ..." if len(zero_length) > 5 else ""
-        warnings.append(f"{len(zero_length)} zero-length edge(s) dropped: {listed}{more}")
+        names = listed([f"edge {i}" for i in zero_length])
+        warnings.append(f"{len(zero_length)} zero-length edge(s) dropped: {names}")
     if sign_warnings:
-        listed = ", ".join(f"edge {i}" for i in sign_warnings[:5])
-        more = " ..." if len(sign_warnings) > 5 else ""
+        names = listed([f"edge {i}" for i in sign_warnings])
         warnings.append(f"{len(sign_warnings)} edge(s) have a fold angle whose sign contradicts "
-                        f"their assignment (FOLD: + valley, - mountain): {listed}{more}; the "
+                        f"their assignment (FOLD: + valley, - mountain): {names}; the "
                         "assignment letter is used")
     return CreasePattern(_flipped(creases), name=name, physical=physical,
                          warnings=tuple(warnings))

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from xml.etree.ElementTree import Element
 
-from ..errors import PatternError
+from ..errors import PatternError, listed
 from ..model import Crease, CreasePattern
 from .limits import check_segments, check_size, parse_xml
 
@@ -46,8 +46,7 @@ def _pattern(creases: list[Crease], name: str, warnings: list[str]) -> CreasePat
 def _zero_length_note(names: list[str]) -> list[str]:
     if not names:
         return []
-    listed = ", ".join(names[:5]) + (" ..." if len(names) > 5 else "")
-    return [f"{len(names)} zero-length line(s) dropped: {listed}"]
+    return [f"{len(names)} zero-length line(s) dropped: {listed(names)}"]
 
 
 def parse_cp(data: bytes, *, name: str = "pattern.cp") -> CreasePattern:
@@ -108,9 +107,9 @@ def parse_cp(data: bytes, *, name: str = "pattern.cp") -> CreasePattern:
             continue
         creases.append(Crease(x1, y1, x2, y2, CP_TYPES.get(kind, "F"), f"line {number}"))
     if bad:
-        listed = ", ".join(bad[:5]) + (f" and {len(bad) - 5} more" if len(bad) > 5 else "")
+        shown = ", ".join(bad[:5]) + (f" and {len(bad) - 5} more" if len(bad) > 5 else "")
         raise PatternError(
-            f"{len(bad)} line(s) are not ORIPA crease lines 'type x1 y1 x2 y2': {listed}; fix "
+            f"{len(bad)} line(s) are not ORIPA crease lines 'type x1 y1 x2 y2': {shown}; fix "
             "or delete them (blank lines and lines starting with # or // are skipped)"
         )
     check_segments(len(creases))

@@ -63,6 +63,23 @@ class CreasePattern:
     warnings: tuple[str, ...] = field(default=())
 
     @classmethod
+    def from_drawing(cls, creases: Iterable[Crease], *, y_down: bool, name: str,
+                     physical: bool = True, warnings: Iterable[str] = ()) -> CreasePattern:
+        """A reader's creases as the model holds them: the drawing's lower-left corner at the
+        origin, and y flipped up where the format grows it downward (SVG, FOLD)."""
+        items = list(creases)
+        xmin = min(min(c.x1, c.x2) for c in items)
+        ymin = min(min(c.y1, c.y2) for c in items)
+        ymax = max(max(c.y1, c.y2) for c in items)
+
+        def y(v: float) -> float:
+            return ymax - v if y_down else v - ymin
+
+        moved = tuple(Crease(c.x1 - xmin, y(c.y1), c.x2 - xmin, y(c.y2), c.assignment,
+                             c.source, c.fold_angle) for c in items)
+        return cls(moved, name=name, physical=physical, warnings=tuple(warnings))
+
+    @classmethod
     def from_segments(
         cls,
         segments: Iterable[Sequence[float]],

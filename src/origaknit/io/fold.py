@@ -259,20 +259,8 @@ def parse_fold(data: bytes, *, name: str = "pattern.fold",
         warnings.append(f"{len(sign_warnings)} edge(s) have a fold angle whose sign contradicts "
                         f"their assignment (FOLD: + valley, - mountain): {names}; the "
                         "assignment letter is used")
-    return CreasePattern(_flipped(creases), name=name, physical=physical,
-                         warnings=tuple(warnings))
-
-
-def _flipped(creases: list[Crease]) -> tuple[Crease, ...]:
-    """Flip y (FOLD is drawn like SVG) and move the lower-left corner to the origin."""
-    xs = [v for c in creases for v in (c.x1, c.x2)]
-    ys = [v for c in creases for v in (c.y1, c.y2)]
-    xmin, ymax = min(xs), max(ys)
-    return tuple(
-        Crease(c.x1 - xmin, ymax - c.y1, c.x2 - xmin, ymax - c.y2, c.assignment, c.source,
-               c.fold_angle)
-        for c in creases
-    )
+    return CreasePattern.from_drawing(creases, y_down=True, name=name, physical=physical,
+                                      warnings=warnings)
 
 
 def _read_coords(frame: _Frame) -> list[tuple[float, float]]:

@@ -36,11 +36,8 @@ def _pattern(creases: list[Crease], name: str, warnings: list[str]) -> CreasePat
     """Lower-left corner to the origin, y kept (ORIPA is y up), no physical unit."""
     if not creases:
         raise PatternError("no creases found (the file has no lines of nonzero length)")
-    xmin = min(min(c.x1, c.x2) for c in creases)
-    ymin = min(min(c.y1, c.y2) for c in creases)
-    moved = tuple(Crease(c.x1 - xmin, c.y1 - ymin, c.x2 - xmin, c.y2 - ymin, c.assignment,
-                         c.source) for c in creases)
-    return CreasePattern(moved, name=name, physical=False, warnings=tuple(warnings))
+    return CreasePattern.from_drawing(creases, y_down=False, name=name, physical=False,
+                                      warnings=warnings)
 
 
 def _zero_length_note(names: list[str]) -> list[str]:

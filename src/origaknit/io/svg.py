@@ -654,7 +654,8 @@ def parse_svg(data: bytes, *, name: str = "pattern.svg",
             f"all {len(ctx.creases)} strokes read as border (B) in convention "
             f"{ctx.convention.name}, so nothing folds; if this is a printed diagram (one colour, "
             "dashed valleys), use --convention print")
-    return _to_y_up(ctx.creases, name, tuple(ctx.warnings))
+    return CreasePattern.from_drawing(ctx.creases, y_down=True, name=name,
+                                      warnings=ctx.warnings)
 
 
 #: ``print``: a solid stroke this close (relative to the drawing's size) to a side of the
@@ -677,16 +678,3 @@ def _outline_from_bounding_box(ctx: _Context) -> None:
         )
         if on_side:
             ctx.creases[index] = Crease(c.x1, c.y1, c.x2, c.y2, "B", c.source, None)
-
-
-def _to_y_up(creases: list[Crease], name: str, warnings: tuple[str, ...]) -> CreasePattern:
-    """Flip y (SVG grows down) and move the lower-left corner of the drawing to the origin."""
-    xy = np.array([(c.x1, c.y1, c.x2, c.y2) for c in creases])
-    xmin = float(xy[:, [0, 2]].min())
-    ymax = float(xy[:, [1, 3]].max())
-    out = tuple(
-        Crease(c.x1 - xmin, ymax - c.y1, c.x2 - xmin, ymax - c.y2, c.assignment, c.source,
-               c.fold_angle)
-        for c in creases
-    )
-    return CreasePattern(out, name=name, physical=True, warnings=warnings)

@@ -424,19 +424,16 @@ def _walk_use(elem: Element, matrix: Affine, style: dict[str, str], ctx: _Contex
     if _local(target.tag) == "symbol":
         place = matrix @ _translate(x, y)
         viewbox = _numbers(target.get("viewBox"))
-        if len(viewbox) == 4 and viewbox[2] > 0 and viewbox[3] > 0:
+        if len(viewbox) == 4:
             # the <use>'s width and height are the symbol's viewport (default: its viewBox)
-            vx, vy, vw, vh = viewbox
-
             def size(name: str, default: float) -> float:
                 text = elem.get(name)
                 return default if not text or text.strip().endswith("%") else \
                     _number(elem, name)
 
-            sx, sy = size("width", vw) / vw, size("height", vh) / vh
-            if "none" not in (target.get("preserveAspectRatio") or ""):
-                sx = sy = min(sx, sy)
-            place = place @ np.diag([sx, sy, 1.0]) @ _translate(-vx, -vy)
+            fit = _fit(target, size("width", viewbox[2]), size("height", viewbox[3]))
+            if fit is not None:
+                place = place @ fit
         for child in target:
             _walk(child, place, inherited, ctx)
     else:
@@ -569,15 +566,12 @@ def _viewport(elem: Element) -> Affine:
         except (IndexError, ValueError):
             raise PatternError(f"nested <svg>: cannot read {name}={text!r}") from None
 
-    x, y = number("x", 0.0), number("y", 0.0)
-    matrix = _translate(x, y)
+    matrix = _translate(number("x", 0.0), number("y", 0.0))
     viewbox = _numbers(elem.get("viewBox"))
-    if len(viewbox) == 4 and viewbox[2] > 0 and viewbox[3] > 0:
-        vx, vy, vw, vh = viewbox
-        sx, sy = number("width", vw) / vw, number("height", vh) / vh
-        if "none" not in (elem.get("preserveAspectRatio") or ""):
-            sx = sy = min(sx, sy)
-        matrix = matrix @ np.diag([sx, sy, 1.0]) @ _translate(-vx, -vy)
+    if len(viewbox) == 4:
+        fit = _fit(elem, number("width", viewbox[2]), number("height", viewbox[3]))
+        if fit is not None:
+            matrix = matrix @ fit
     return matrix
 
 
@@ -595,14 +589,26 @@ def _root_matrix(root: Element, warnings: list[str]) -> Affine:
                         "read at 96 px per inch; size it with --width-mm if that is wrong")
     if len(viewbox) != 4 or viewbox[2] <= 0 or viewbox[3] <= 0:
         return np.diag([px, px, 1.0])
-    vx, vy, vw, vh = viewbox
+    vw, vh = viewbox[2], viewbox[3]
     if width is None and height is None:
-        sx = sy = px
-    else:
-        sx = width / vw if width is not None else height / vh  # type: ignore[operator]
-        sy = height / vh if height is not None else sx
-        if "none" not in (root.get("preserveAspectRatio") or ""):
-            sx = sy = min(sx, sy)
+        width, height = vw * px, vh * px
+    elif width is None:
+        width = height * vw / vh  # type: ignore[operator]
+    elif height is None:
+        height = width * vh / vw
+    return _fit(root, width, height)  # type: ignore[return-value]
+
+
+def _fit(elem: Element, width: float, height: float) -> Affine | None:
+    """Its viewBox onto a width x height viewport, as preserveAspectRatio says (meet unless
+    none); None without a usable viewBox."""
+    viewbox = _numbers(elem.get("viewBox"))
+    if len(viewbox) != 4 or viewbox[2] <= 0 or viewbox[3] <= 0:
+        return None
+    vx, vy, vw, vh = viewbox
+    sx, sy = width / vw, height / vh
+    if "none" not in (elem.get("preserveAspectRatio") or ""):
+        sx = sy = min(sx, sy)
     return np.diag([sx, sy, 1.0]) @ _translate(-vx, -vy)
 
 

@@ -139,6 +139,14 @@ def compile_job(job: Job, timings: dict[str, float] | None = None):  # -> Chart
                            timings=timings)
 
 
+def internal_error(exc: Exception) -> str:
+    """A bug, in one line (or re-raised with ORIGAKNIT_DEBUG=1 for its traceback)."""
+    if os.environ.get("ORIGAKNIT_DEBUG"):
+        raise exc
+    return (f"internal error ({type(exc).__name__}: {exc}); please report it (set "
+            "ORIGAKNIT_DEBUG=1 for a traceback)")
+
+
 def error_line(job: Job, exc: OrigaknitError) -> str:
     """One line naming the pattern once: its path, then the cause."""
     if exc.source in (None, str(job.source), job.source.name):
@@ -165,10 +173,7 @@ def _compile_and_write(job: Job, output_dir: str) -> Result:
         result.error = error_line(job, exc)
         return result
     except Exception as exc:  # noqa: BLE001 - a bug must not stop the batch
-        if os.environ.get("ORIGAKNIT_DEBUG"):
-            raise
-        result.error = (f"{job.source}: internal error ({type(exc).__name__}: {exc}); please "
-                        "report it (set ORIGAKNIT_DEBUG=1 for a traceback)")
+        result.error = f"{job.source}: {internal_error(exc)}"
         return result
     result.width, result.height = chart.width, chart.height
     result.counts = chart.counts()

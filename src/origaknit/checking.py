@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
-from .batch import Job, Result, compile_job, error_line
+from .batch import Job, Result, compile_job, error_line, internal_error
 from .chart import read_chart
 from .errors import OrigaknitError
 
@@ -35,9 +34,7 @@ class CheckWork:
                             "report": f"{job.source}: no longer compiles: {message}"}
             return result
         except Exception as exc:  # noqa: BLE001 - a bug must not stop the check
-            if os.environ.get("ORIGAKNIT_DEBUG"):
-                raise
-            result.error = f"internal error ({type(exc).__name__}: {exc})"
+            result.error = internal_error(exc)
             result.extra = {"status": "no longer compiles",
                             "report": f"{job.source}: no longer compiles: {result.error}"}
             return result

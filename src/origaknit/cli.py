@@ -471,7 +471,8 @@ def lint_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
     for pattern in patterns:
         findings: list[Finding] = []
         try:
-            parsed = read_pattern(pattern, convention=convention)
+            read = read_pattern(pattern, convention=convention)
+            parsed = read
             if parsed.physical or width_mm or scale:
                 from .compiler import _sized
 
@@ -484,8 +485,8 @@ def lint_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
             if gauge:
                 from .compiler import compile as compile_pattern
 
-                chart = compile_pattern(pattern, gauge, width_mm=width_mm,
-                                        scale=scale, convention=convention, machine=machine)
+                chart = compile_pattern(read, gauge, width_mm=width_mm, scale=scale,
+                                        machine=machine)  # the pattern as read, not the file
                 findings += [Finding("warning", "compile", w) for w in chart.warnings]
         except OrigaknitError as exc:
             if exc.exit_status == 2:

@@ -11,7 +11,7 @@ from typing import Any
 import yaml
 
 from .errors import RulesError
-from .yaml_mapping import read_mapping
+from .yaml_mapping import file_version, read_mapping
 
 ORIENTATIONS = ("horizontal", "vertical", "slash", "backslash")
 STRAIGHT_STITCHES = ("purl", "tuck", "none")
@@ -75,13 +75,7 @@ def load_rules(path: str | Path | None = None) -> Rules:
     """The shipped table, with the user's file (if any) laid over it key by key."""
     if path is None:
         return _default_rules()
-    try:
-        stat = Path(path).stat()
-    except OSError:
-        stat = None
-    if stat is None:
-        return _user_rules(str(path), 0, -1)  # reports the missing file
-    return _user_rules(str(path), stat.st_mtime_ns, stat.st_size)
+    return _user_rules(str(path), *file_version(path))
 
 
 @lru_cache(maxsize=16)

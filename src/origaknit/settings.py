@@ -19,11 +19,12 @@ import math
 import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 from .errors import OrigaknitError, UsageError
-from .yaml_mapping import read_mapping
+from .yaml_mapping import file_version, read_mapping
 
 PROJECT_FILE = "origaknit.yaml"
 
@@ -172,15 +173,14 @@ def _glob(pattern: str) -> re.Pattern[str]:
     return re.compile("".join(out))
 
 
-_PROJECT_CACHE: dict[tuple[Path, int, int], ProjectFile] = {}
-
-
 def _project(path: Path) -> ProjectFile:
-    stat = path.stat()
-    key = (path, stat.st_mtime_ns, stat.st_size)
-    if key not in _PROJECT_CACHE:
-        _PROJECT_CACHE[key] = load_project(path)
-    return _PROJECT_CACHE[key]
+    return _project_version(path, *file_version(path))
+
+
+@lru_cache(maxsize=32)
+def _project_version(path: Path, mtime_ns: int, size: int) -> ProjectFile:
+    """Cached per file version: a batch reads its project file once, and an edit is seen."""
+    return load_project(path)
 
 
 def settings_for(pattern: Path, cli: Mapping[str, Any], *, use_project: bool = True) -> Settings:

@@ -10,6 +10,16 @@ import yaml
 from .errors import OrigaknitError
 
 
+def file_version(path: str | Path) -> tuple[int, int]:
+    """(mtime, size) of a user's file, to key a cache so that an edited file is read again;
+    ``(0, -1)`` when it cannot be seen (reading it then reports why)."""
+    try:
+        stat = Path(path).stat()
+    except OSError:
+        return 0, -1
+    return stat.st_mtime_ns, stat.st_size
+
+
 def read_mapping(path: str | Path, what: str,
                  error: type[OrigaknitError] = OrigaknitError) -> dict[str, Any]:
     """The YAML mapping in ``path`` ({} for an empty file); ``what`` names it in messages."""

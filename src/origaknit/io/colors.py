@@ -20,7 +20,7 @@ import yaml
 
 from ..errors import UsageError
 from ..model import ASSIGNMENTS
-from ..yaml_mapping import read_mapping
+from ..yaml_mapping import file_version, read_mapping
 
 RGB = tuple[int, int, int]
 
@@ -164,11 +164,10 @@ def load_convention(key: str) -> Convention:
         raise UsageError(f"a convention is a preset name or a .yaml file, not {key!r}")
     if _is_path(key):
         path = Path(key)
-        try:
-            stat = path.stat()
-        except OSError as exc:
-            raise UsageError(f"cannot read convention file: {exc.strerror}", source=key) from None
-        return _user_convention(str(path.resolve()), key, stat.st_mtime_ns, stat.st_size)
+        version = file_version(path)
+        if version[1] < 0:
+            raise UsageError("cannot read convention file: no such file", source=key)
+        return _user_convention(str(path.resolve()), key, *version)
     return _builtin(key)
 
 

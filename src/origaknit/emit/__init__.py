@@ -86,6 +86,12 @@ def _knitout(chart: Chart, job: _Render) -> bytes:
     return render_knitout(chart, job.options.vbed)
 
 
+def _page(chart: Chart, job: _Render) -> bytes:
+    from .page import render_page
+
+    return render_page(job.plan(chart), job.report(chart))
+
+
 def _report(as_json: bool) -> Callable[[Chart, _Render], bytes]:
     def render(chart: Chart, job: _Render) -> bytes:
         report = job.report(chart)
@@ -118,6 +124,7 @@ RENDERERS: dict[str, Callable[[Chart, _Render], bytes]] = {
     "knitout": _knitout,
     "report": _report(as_json=False),
     "report-json": _report(as_json=True),
+    "html": _page,
 }
 
 

@@ -25,6 +25,7 @@ SUFFIXES: dict[str, str] = {
     "knitout": ".k",
     "report": ".report.md",
     "report-json": ".report.json",
+    "html": ".knit.html",
 }
 #: ``--png-proportions``: square cells (easy to count), or cells as wide and tall as a stitch
 #: and a row at the gauge, which draws the piece as it comes off the machine

@@ -7,6 +7,7 @@ its carriage pass, in the order the knitter meets it.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 from ..errors import listed
@@ -156,6 +157,34 @@ def heat_setting(heat: dict[str, Any], *, swatch: bool = False) -> str:
             "they stay soft.")
 
 
+@dataclass(frozen=True)
+class Steps:
+    """The plan as the knitting page walks it: the Markdown sections before the rows (by
+    heading), each row on its own (its heading's settings, then its lines, never grouped with
+    rows alike), and the finish; the same sentences as the instructions."""
+
+    intro: list[str]
+    sections: list[tuple[str, list[str]]]
+    rows: list[tuple[list[str], list[str]]]
+    finish: list[str]
+
+
+def knitting_steps(plan: Plan) -> Steps:
+    """Every part of :func:`render_instructions`, with the rows one by one."""
+    writer = _Writer(plan)
+    parts: list[tuple[str, list[str]]] = [("", [])]
+    for line in writer.before_rows():
+        if line.startswith("## "):
+            parts.append((line[3:], []))
+        elif not line.startswith("# "):
+            parts[-1][1].append(line)
+    rows = []
+    for p in plan.passes:
+        body = writer._row(p)[2:]
+        rows.append((writer.head_parts(p), [line for line in body if line]))
+    return Steps(parts[0][1], parts[1:], rows, writer._finish()[2:])
+
+
 def render_instructions(plan: Plan, *, swatch: bool = False) -> str:
     """The plan as Markdown; ``swatch`` for a gauge swatch, whose gauge is still to be
     measured and whose fusible yarn is not heat-set before measuring."""
@@ -189,7 +218,7 @@ class _Writer:
         return carriage.name if carriage is not None else "intarsia carriage"
 
     # -- header ---------------------------------------------------------------------------------
-    def lines(self) -> list[str]:
+    def before_rows(self) -> list[str]:
         plan, chart, machine = self.plan, self.plan.chart, self.machine
         g = chart.gauge
         lo, hi = plan.needle(chart.width - 1), plan.needle(0)
@@ -246,10 +275,10 @@ class _Writer:
         out += self._selection()
         out += self._balls()
         out += self._start()
-        out += ["", "## Rows", ""]
-        out += self._rows()
-        out += self._finish()
         return out
+
+    def lines(self) -> list[str]:
+        return self.before_rows() + ["", "## Rows", ""] + self._rows() + self._finish()
 
     def _yarn_method(self) -> list[str]:
         """How the fusible yarn goes in, and with ``--yarns auto`` why, with every method's
@@ -644,6 +673,10 @@ class _Writer:
             == sorted((x.start, x.end, x.yarn, x.ball) for x in b.blocks)
 
     def _head(self, p: Pass, rows: str) -> str:
+        return f"### {rows}: " + ", ".join(self.head_parts(p))
+
+    def head_parts(self, p: Pass) -> list[str]:
+        """The row's carriage, and its cam and dial settings, as the heading names them."""
         s = p.settings
         parts = [self.carriage_name(p.carriage)]
         machine = self.machine
@@ -654,7 +687,7 @@ class _Writer:
                 mixed = p.carriage == "intarsia" and len({b.yarn for b in p.blocks}) > 1
                 parts.append(f"{machine.word('stitch_dial')} {_dial_words(s.tension)}"
                              + (" (set for the panels, main + fusible)" if mixed else ""))
-        return f"### {rows}: " + ", ".join(parts)
+        return parts
 
     def _group(self, group: list[Pass]) -> list[str]:
         p, last = group[0], group[-1]

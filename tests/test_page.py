@@ -287,3 +287,67 @@ def test_inspecting_a_cell_names_its_crease_and_rule(browser, base_page) -> None
     view.page.check("#opt-lines")
     view.page.check("#opt-gauge")
     view.close()
+
+
+CONTRAST = """() => {
+  function rgb(text) { return text.match(/[\\d.]+/g).map(Number); }
+  function lum(c) {
+    const [r, g, b] = c.slice(0, 3).map(v => { v /= 255;
+      return v <= 0.03928 ? v / 12.92 : Math.pow((v + 0.055) / 1.055, 2.4); });
+    return 0.2126 * r + 0.7152 * g + 0.0722 * b;
+  }
+  function background(el) {
+    for (; el; el = el.parentElement) {
+      const c = rgb(getComputedStyle(el).backgroundColor);
+      if (c.length < 4 || c[3] > 0) return c;
+    }
+    return [255, 255, 255];
+  }
+  const out = [];
+  for (const el of document.querySelectorAll("body *")) {
+    if (!el.offsetParent || el.closest("[hidden]") || ["CANVAS", "SCRIPT"].includes(el.tagName))
+      continue;
+    const own = [...el.childNodes].some(n => n.nodeType === 3 && n.textContent.trim());
+    if (!own || el.disabled) continue;
+    const fg = rgb(getComputedStyle(el).color), bg = background(el);
+    const [a, b] = [lum(fg), lum(bg)].sort((x, y) => y - x);
+    out.push([el.tagName + (el.id ? "#" + el.id : ""), (a + 0.05) / (b + 0.05)]);
+  }
+  return out;
+}"""
+
+
+def test_text_passes_wcag_aa_and_focus_is_visible(browser, base_page) -> None:
+    view = Watched(browser, base_page[0]).open()
+    view.page.keyboard.press("Space")
+    view.page.click("#tab-plan")  # the whole plan shown too
+    pairs = view.page.evaluate(CONTRAST)
+    assert len(pairs) > 50
+    low = [(name, round(ratio, 2)) for name, ratio in pairs if ratio < 4.5]
+    assert low == []
+    # keyboard only: every control is reached with Tab and shows where the focus is
+    seen = set()
+    for _ in range(14):
+        view.page.keyboard.press("Tab")
+        focus = view.page.evaluate("""() => { const el = document.activeElement,
+            s = getComputedStyle(el); return [el.id || el.tagName, s.outlineStyle,
+            parseFloat(s.outlineWidth)]; }""")
+        if focus[0] == "BODY":  # past the last control, the focus leaves the page
+            continue
+        seen.add(focus[0])
+        assert focus[1] != "none" and focus[2] >= 2, focus
+    assert {"prev", "next", "undo", "jump-row-input", "reset", "opt-gauge",
+            "chart-canvas"} <= seen
+    view.close()
+
+
+def test_the_print_style_keeps_the_current_and_next_rows(browser, base_page) -> None:
+    view = Watched(browser, base_page[0]).open()
+    for _ in range(3):
+        view.page.keyboard.press("Space")
+    view.page.emulate_media(media="print")
+    shown = view.page.evaluate("""() => ["current", "next-card", "chart", "ahead-card"].map(
+        id => getComputedStyle(document.getElementById(id)).display !== "none")""")
+    assert shown == [True, True, False, False]
+    assert view.page.text_content("#next-title").startswith("Next: row 4 ")
+    view.close()

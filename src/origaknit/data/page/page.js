@@ -206,6 +206,9 @@
     state.step = step;
     save();
     showStep();
+    // the new row's top in view after a step from the bottom of a long row
+    var top = $("current").getBoundingClientRect().top;
+    if (top < 0) $("current").scrollIntoView({block: "start"});
   }
   function undo() {
     if (!state.history.length) return;
@@ -562,7 +565,7 @@
     if (!r) return;
     var lo = r.span[0], hi = r.span[1], n = hi - lo + 1;
     var cw = Math.max(4, Math.min(18, Math.floor(640 / n))), h = 64;
-    var w = n * cw + 20, scale = Math.min(window.devicePixelRatio || 1, 2);
+    var w = n * cw + 40, scale = Math.min(window.devicePixelRatio || 1, 2);
     bed.width = Math.round(w * scale); bed.height = Math.round(h * scale);
     bed.style.width = w + "px"; bed.style.height = h + "px";
     var g = bed.getContext("2d");
@@ -578,11 +581,21 @@
     }
     g.fillStyle = "#1b1b1b"; g.font = "11px system-ui, sans-serif"; g.textBaseline = "top";
     g.textAlign = "center";
-    var every = cw >= 14 ? 5 : 10;
+    // names at the ends, by 1 either side of the centre (drawn as a tick) and every 10th
+    // (5th when there is room), none closer than a label's width to the one before
+    var every = cw >= 14 ? 5 : 10, lastX = -1e9;
     for (k = 0; k < n; k++) {
       var name = D.needles[hi - k], num = parseInt(name.slice(1), 10);
-      if (k === 0 || k === n - 1 || num === 1 || num % every === 0) {
-        g.fillText(name, 10 + (k + 0.5) * cw, 40);
+      var x = 10 + (k + 0.5) * cw;
+      if (num === 1 && name.charAt(0) === "L" && k < n - 1) {
+        g.fillRect(10 + (k + 1) * cw - 1, 14, 2, 26);
+      }
+      var wanted = k === 0 || k === n - 1 || num === 1 || num % every === 0;
+      var room = g.measureText(name).width + 6;
+      if (wanted && (x - lastX >= room || k === n - 1)) {
+        if (k === n - 1 && x - lastX < room) continue;
+        g.fillText(name, x, 40);
+        lastX = x;
       }
     }
     // the carriage's way

@@ -263,9 +263,20 @@
       var on = $(tab).getAttribute("aria-pressed") !== "true";
       $(tab).setAttribute("aria-pressed", String(on));
       $(section).hidden = !on;
-      if (section === "chart" && on) markRow(state.step);
+      fitChart();
     });
   }
+  // the cells are sized to the chart's panel: drawn again when the panel's width changes
+  var drawnFor = 0, resizing = 0;
+  function fitChart() {
+    if ($("chart").hidden) return;
+    if ($("chart-scroll").clientWidth !== drawnFor) drawChart();
+    else markRow(state.step);
+  }
+  window.addEventListener("resize", function () {
+    window.clearTimeout(resizing);
+    resizing = window.setTimeout(fitChart, 150);
+  });
   toggle("tab-knit", "knit"); toggle("tab-chart", "chart"); toggle("tab-plan", "plan");
 
   // -- the chart ---------------------------------------------------------------------------
@@ -289,7 +300,8 @@
     return (D.kinds[s] || D.kinds["."]).colour;
   }
   function drawChart() {
-    var room = ($("chart-scroll").clientWidth || 900) - LEFT - RIGHT - 2;
+    drawnFor = $("chart-scroll").clientWidth;
+    var room = (drawnFor || 900) - LEFT - RIGHT - 2;
     var cw = Math.max(6, Math.min(20, Math.floor(room / W)));
     var ch = $("opt-gauge").checked ? Math.max(3, Math.round(cw * D.gauge.row_over_stitch)) : cw;
     geo.cw = cw; geo.ch = ch;
@@ -427,11 +439,11 @@
     g.setTransform(scale, 0, 0, scale, 0, 0);
     g.clearRect(0, 0, overlay.width, overlay.height);
     if (marked >= 0) {
-      g.fillStyle = "rgba(0, 0, 0, 0.55)";
+      g.fillStyle = "rgba(110, 0, 150, 0.6)";
       for (var cell = 0; cell < W * H; cell++) {
         if (creaseOf[cell] === marked || (met[cell] && met[cell].indexOf(marked) >= 0)) {
           var row = Math.floor(cell / W) + 1, box = cellBox(row, cell % W + 1);
-          g.fillRect(box.x + geo.cw * 0.3, box.y + geo.ch * 0.3, geo.cw * 0.4, geo.ch * 0.4);
+          g.fillRect(box.x + geo.cw * 0.15, box.y + geo.ch * 0.15, geo.cw * 0.7, geo.ch * 0.7);
         }
       }
     }

@@ -351,3 +351,34 @@ def test_the_print_style_keeps_the_current_and_next_rows(browser, base_page) -> 
     assert shown == [True, True, False, False]
     assert view.page.text_content("#next-title").startswith("Next: row 4 ")
     view.close()
+
+
+def test_ahead_and_hanging_balls_follow_an_intarsia_plan(browser, tmp_path: Path) -> None:
+    """Miura-ori in the paper's intarsia: carriage changes, set-ups and balls parked over
+    main-carriage rows, each shown where plan.json puts it."""
+    page_path, plan = compile_page(tmp_path, "--yarns", "intarsia",
+                                   source=PATTERNS / "library" / "miura-ori.svg")
+    passes = plan["passes"]
+    view = Watched(browser, page_path).open()
+    first_change = next(p for p in passes if any(op["kind"] == "change_carriage"
+                                                 for op in p["operations"]))
+    assert f"before row {first_change['row']}, to the AG24" in view.page.text_content("#ahead")
+    main_row = next(p for p in passes[1:] if p["carriage"] == "main")
+    view.page.fill("#jump-row-input", str(main_row["row"]))
+    view.page.press("#jump-row-input", "Enter")
+    ahead = view.page.text_content("#ahead")
+    later = next(p for p in passes[main_row["row"]:]
+                 if any(op["kind"] == "change_carriage" for op in p["operations"]))
+    assert f"Next carriage change: before row {later['row']}" in ahead
+    table = view.page.evaluate("""() => [...document.querySelectorAll('#balls tbody tr')]
+        .map(tr => [...tr.cells].map(td => td.textContent))""")
+    shown = {int(cells[0]): cells for cells in table}
+    here = main_row["row"]
+    hanging = {b["ball"] for b in plan["balls"] if b["first_row"] < here <= b["last_row"]}
+    assert set(shown) == hanging and hanging
+    for ball in hanging:
+        knitted = [p["row"] for p in passes[:here - 1]
+                   if any(b["ball"] == ball for b in p.get("blocks", []))]
+        assert shown[ball][2].endswith(f"(after row {max(knitted)})")
+        assert shown[ball][3] == "rests"  # a main-carriage row knits no ball
+    view.close()

@@ -133,21 +133,18 @@
       "left") + ")</h3><ol class=\"yarn-list\">" + items.join("") + "</ol>";
   }
   function showAhead(step) {
-    var out = [], here = step >= 1 && step <= N ? ROWS[step - 1] : null;
-    var from = Math.max(step, 1);  // the first row still to knit after this one, 0-based
-    var kind = here ? here.kind : (ROWS.length ? ROWS[0].kind : "");
-    var change = null, setup = null, select = null;
-    for (var k = step; k < N; k++) {  // rows after the current one
+    // the rows after the current one (before row 1: every row, row 1's carriage change too)
+    var out = [], change = null, setup = null, select = null;
+    for (var k = step; k < N; k++) {
       var r = ROWS[k];
-      if (k < from) continue;
-      if (!change && r.kind !== kind) change = r;
+      if (!change && r.change) change = r;
       if (!setup && r.setup) setup = r;
       if (!select && r.cam === "tuck") select = r;
       if (change && setup && select) break;
     }
     function inRows(r) {
       var n = r.row - step;
-      return " (in " + n + " row" + (n === 1 ? "" : "s") + ")";
+      return n === 1 ? " (the next row)" : " (in " + n + " rows)";
     }
     out.push(change ? "Next carriage change: before row " + change.row + ", to the " +
       esc(change.carriage) + inRows(change) : "No carriage change ahead");
@@ -161,8 +158,9 @@
     if (step > N) left = 0;
     var seconds = secondsFrom[Math.max(step - 1, 0)] || 0;
     $("left").textContent = left + " of " + N + " rows left; about " + duration(seconds) +
-      " of rows and their work [estimate]" + (step <= 1 ? ", plus about " +
-      duration(D.extra_seconds.machine) + " for the start and the top cast-off" : "") + ".";
+      " of rows and their work [estimate]" + (step === 0 ? ", plus about " +
+      duration(D.extra_seconds.machine) + " for the start, the weights and the top cast-off" :
+      "") + ".";
   }
   function showBalls(step) {
     var rows = [];

@@ -46,7 +46,7 @@ from .operations import (
 from .profile import ACTIONS, PassRule, pass_rule
 
 if TYPE_CHECKING:
-    from .plan import Plan
+    from .model import Plan
 
 #: Yarn codes by the plan's yarn names.
 YARN_CODES = {"main": C.MAIN, "main+fusible": C.FUSIBLE, "fusible": C.FUSIBLE}

@@ -15,8 +15,8 @@ import numpy as np
 
 from ..errors import OrigaknitError
 from ..knit import chart as C
+from .model import Plan
 from .operations import Tuck
-from .plan import Plan
 from .profile import Card
 
 

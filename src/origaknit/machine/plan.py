@@ -38,6 +38,7 @@ from .model import (
     YarnChoice,
 )
 from .needles import Placement
+from .planner import planner_for
 from .profile import Machine, load_machine
 
 if TYPE_CHECKING:
@@ -85,8 +86,10 @@ def build_plan(chart: Chart, machine: Machine | str | None = None, *,
     yarns = yarns or "auto"
     if yarns != "auto" and yarns not in YARN_METHODS:
         raise PlanError(f"yarn method {yarns!r}: choose auto, {', '.join(YARN_METHODS)}")
-    plan = FlatbedPlanner().plan(chart, machine, placement, tension=tension, purl=purl,
-                                 yarns=yarns, all_intarsia=all_intarsia)
+    planner = planner_for(machine)
+    assert isinstance(planner, FlatbedPlanner)
+    plan = planner.plan(chart, machine, placement, tension=tension, purl=purl, yarns=yarns,
+                        all_intarsia=all_intarsia)
     replay_checks(plan)
     errors = [c for c in plan.checks if c.level == "error"]
     if errors and refuse_errors:

@@ -59,18 +59,32 @@ ALLOWED_WARNINGS = {"In_Loose_Carrier_Warning"}
 
 @pytest.fixture(scope="module", autouse=True)
 def _fast_protocol_checks() -> Iterator[None]:
-    """Python 3.11 recomputes a Protocol's members at every isinstance() check, which the
-    virtual machine makes for every loop; caching them, as Python 3.12 does by itself, makes
-    these tests three times faster and changes no answer."""
-    if sys.version_info >= (3, 12):
-        yield
-        return
-    original = typing._get_protocol_attrs  # type: ignore[attr-defined]
-    typing._get_protocol_attrs = functools.lru_cache(maxsize=None)(original)  # type: ignore
+    """The virtual machine checks its loops and needles against runtime Protocols at every
+    step, and Python works out each answer from the instance's attributes every time (3.11
+    also recomputes the Protocol's members). The classes it checks hold those attributes on
+    the class, so the answer is the type's: kept per (Protocol, type). With the members cached
+    too (as 3.12 does by itself) these tests run about three times faster; compared on every
+    shipped pattern on both profiles, no fabric changes."""
+    meta = typing._ProtocolMeta  # type: ignore[attr-defined]
+    original_check = meta.__instancecheck__
+    original_attrs = typing._get_protocol_attrs  # type: ignore[attr-defined]
+    answers: dict[tuple[type, type], bool] = {}
+
+    def check(cls: type, instance: object) -> bool:
+        key = (cls, type(instance))
+        answer = answers.get(key)
+        if answer is None:
+            answer = answers[key] = original_check(cls, instance)
+        return answer
+
+    if sys.version_info < (3, 12):
+        typing._get_protocol_attrs = functools.lru_cache(maxsize=None)(original_attrs)  # type: ignore
+    meta.__instancecheck__ = check
     try:
         yield
     finally:
-        typing._get_protocol_attrs = original  # type: ignore[attr-defined]
+        meta.__instancecheck__ = original_check
+        typing._get_protocol_attrs = original_attrs  # type: ignore[attr-defined]
 
 
 @functools.cache

@@ -327,8 +327,8 @@ def _render(chart: Chart, note: str | None,
         draw.text((kx, ky + 16), label, fill=255, font=label_font, anchor="lm")
         kx += int(label_font.getlength(label)) + 16
     coverage = np.asarray(mask)
-    text = coverage > 0
-    pixels[text] = _RAMP0 + (coverage[text].astype(np.uint16) * (_RAMP - 1) + 127) // 255
+    inked = coverage > 0
+    pixels[inked] = _RAMP0 + (coverage[inked].astype(np.uint16) * (_RAMP - 1) + 127) // 255
     canvas = Image.frombytes("P", (width, height), pixels.tobytes())
     canvas.putpalette([v for colour in PALETTE for v in colour])
     layout = (x0, y0, cw, w, h) if cw == ch else (x0, y0, cw, w, h, ch)

@@ -238,7 +238,7 @@ def parse_fold(data: bytes, *, name: str = "pattern.fold",
     if crease_pattern_editor is None:
         crease_pattern_editor = doc.get("file_creator") == CREASE_PATTERN_EDITOR \
             or "cpedit:page" in doc
-    factor = MM_PER_FOLD_UNIT.get(unit, 1.0) if physical else 1.0
+    factor = MM_PER_FOLD_UNIT.get(unit or "", 1.0) if physical else 1.0
     edges_field = frame.field("edges_vertices")
     creases: list[Crease] = []
     sign_warnings: list[int] = []
@@ -343,7 +343,7 @@ def _folded_flat(frame: _Frame, points: list[tuple[float, float]]) -> str | None
         raise PatternError(f"{field} must be a list of faces")
     import shapely
 
-    polygons = []
+    polygons: list[Any] = []
     total = 0.0
     for index, face in enumerate(faces):
         if not isinstance(face, list) or not all(

@@ -136,16 +136,16 @@ def _line(proxy: Element, source: str) -> tuple[int, float, float, float, float]
     try:
         kind = 0 if text is None else int(text)
     except ValueError:
-        raise PatternError(f"{source}: type {text[:20]!r} is not an integer") from None
+        raise PatternError(f"{source}: type {(text or '')[:20]!r} is not an integer") from None
     coords = []
     for prop in _OPX_PROPERTIES[1:]:
         text = _text(proxy, prop)
         try:
             value = 0.0 if text is None else float(text)
         except ValueError:
-            raise PatternError(f"{source}: {prop} {text[:20]!r} is not a number") from None
+            raise PatternError(f"{source}: {prop} {(text or '')[:20]!r} is not a number") from None
         if not math.isfinite(value):
-            raise PatternError(f"{source}: {prop} {text[:20]!r} is not a finite number")
+            raise PatternError(f"{source}: {prop} {(text or '')[:20]!r} is not a finite number")
         coords.append(value)
     x1, y1, x2, y2 = coords
     return kind, x1, y1, x2, y2

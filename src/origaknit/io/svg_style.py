@@ -222,10 +222,10 @@ def parse_stylesheet(text: str, root: Element) -> Stylesheet:
                 ignored.append(f"@{rule.lower_at_keyword} rules")
             continue
         decls = {}
-        for name, value, important in _parse_declarations(rule.content or []):
+        for name, value, bang in _parse_declarations(rule.content or []):
             if name in _READ:
                 order += 1
-                decls[name] = (order, value, important)
+                decls[name] = (order, value, bang)
         if not decls:
             continue
         for part in _selectors(rule.prelude):

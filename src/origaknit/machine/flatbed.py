@@ -474,9 +474,9 @@ class _Builder:
                                [self.needle(b.end), self.needle(b.start)],
                                f"a {b.end - b.start + 1}-stitch yarn block is narrower than the "
                                f"profile's minimum of {self.machine.min_block_stitches}")
-        by_row = {p.row: p for p in plan.passes}
+        passes = {p.row: p for p in plan.passes}
         for ball in balls:  # cut each ball right after its last row, not when it is missed
-            by_row[ball.last_row].after_notes.append(
+            passes[ball.last_row].after_notes.append(
                 f"ball {ball.number} ({YARN_WORDS[ball.yarn]}) is finished: cut its yarn, "
                 "leaving a tail to weave in")
         return balls
@@ -623,7 +623,7 @@ class _Builder:
                 continue
             carriage = self.machine.carriage(p.carriage)
             method = "tuck_cam" if carriage is not None and carriage.tuck_cam else "tuck_hand"
-            needles = tuple(self.needle(c) for c in cols)
+            needles = tuple(self.needle(c) for c in cols.tolist())
             p.operations.append(Tuck(DURING, needles, r + 2, self.method(method)))
             if r + 1 < len(plan.passes):
                 plan.passes[r + 1].operations.append(KnitOff(DURING, needles, r + 1))

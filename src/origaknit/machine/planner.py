@@ -35,5 +35,5 @@ def planner_for(profile: Machine | VBed) -> Planner:
     """The planner of ``profile``'s kind of machine."""
     for kind, planner in PLANNERS.items():
         if isinstance(profile, kind):
-            return planner()  # type: ignore[no-any-return]
+            return planner()
     raise TypeError(f"no planner for a {type(profile).__name__}")

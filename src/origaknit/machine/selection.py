@@ -146,6 +146,7 @@ def card_layout(plan: Plan, card: Card) -> Layout:
         raise SelectionError(
             f"the tuck selection {found} ({width} stitches wide); a {card.name} needs {need}: "
             "use the electronic selection (--format needles) instead")
+    assert period is not None  # it fits, so it repeats
     repeat = width if period == width else period
     columns = np.zeros((tucks.shape[0], card.stitches), dtype=bool)
     notes = [f"column 1 is chart stitch 1, on needle {plan.needle(0)}"]

@@ -260,14 +260,16 @@ class _Builder:
         this row's carriers carried across a narrow block, or a carrier brought in."""
         limit, park = self.bed.max_float, self.park
         yarn_of = {C.MAIN: "main", C.FUSIBLE: "panel"}
-        waiting = [c for c in self.carriers if park[c.number] is not None]
+        #: where each carrier still in waits (its last stitch's column)
+        spot = {c.number: col for c in self.carriers if (col := park[c.number]) is not None}
+        waiting = [c for c in self.carriers if c.number in spot]
         matched: dict[int, Carrier] = {}
         for i, block in enumerate(blocks):
             start = int(order[block.start])
             near = [c for c in waiting if c.yarn == yarn_of[block.yarn]
-                    and c not in matched.values() and abs(start - park[c.number]) <= limit]
+                    and c not in matched.values() and abs(start - spot[c.number]) <= limit]
             if near:
-                matched[i] = min(near, key=lambda c: (abs(start - park[c.number]), c.number))
+                matched[i] = min(near, key=lambda c: (abs(start - spot[c.number]), c.number))
         for carrier in waiting:
             if carrier not in matched.values():  # out before this row: free again
                 self.pending_out.setdefault(r, []).append(carrier)
@@ -276,10 +278,12 @@ class _Builder:
         for i, block in enumerate(blocks):
             yarn = yarn_of[block.yarn]
             start = int(order[block.start])
-            carrier = matched.get(i)
-            if carrier is None:
+            found = matched.get(i)
+            if found is not None:
+                carrier = found
+            else:
                 close = [c for c in used if c.yarn == yarn
-                         and abs(start - park[c.number]) - 1 <= limit]
+                         and abs(start - (park[c.number] or 0)) - 1 <= limit]
                 # a carrier already threaded with this yarn first: keep the others free
                 free = sorted((c for c in self.carriers if c.yarn in (yarn, "")
                                and park[c.number] is None and c not in matched.values()),

@@ -257,16 +257,16 @@ def _merge(pattern: CreasePattern) -> tuple[CreasePattern, int, int]:
             blocking = _Spans([(lo, hi) for other, its in spans.items() if other != letter
                                for lo, hi, _ in its])
             runs: list[list[Any]] = []  # [lo, hi, piece indices], in order along the line
-            for lo, hi, index in items:
+            for lo, hi, piece in items:
                 reach = tol
                 if runs and letter in ("M", "V") and lo - runs[-1][1] <= gap \
                         and not blocking.cross(runs[-1][1] + tol, lo - tol):
                     reach = gap  # a dashed crease: nothing else lies in the gap
                 if runs and lo <= runs[-1][1] + reach:
                     runs[-1][1] = max(runs[-1][1], hi)
-                    runs[-1][2].append(index)
+                    runs[-1][2].append(piece)
                 else:
-                    runs.append([lo, hi, [index]])
+                    runs.append([lo, hi, [piece]])
             joined[letter] = runs
             merged.extend(_joined(run[2], creases, gx, gy) for run in runs)
             for run in runs:

@@ -245,7 +245,7 @@ class FoldReport:
         total = sum(c.length_mm for c in known)
         if not known or total <= 0:
             return None
-        return sum(c.r * c.length_mm for c in known) / total  # type: ignore[operator]
+        return sum((c.r or 0.0) * c.length_mm for c in known) / total
 
     def min_r(self) -> float | None:
         return min((c.r for c in self.characterised), default=None)  # type: ignore[type-var]

@@ -5,6 +5,9 @@ The CLI prints ``str(error)`` as a single line and exits with ``error.exit_statu
 
 from __future__ import annotations
 
+import errno
+import os
+import stat
 from collections.abc import Callable
 from pathlib import Path
 
@@ -36,6 +39,16 @@ def listed(items: list[str], limit: int = 5, sep: str = ", ", last: str = " and 
     return shown + (f"{last}{rest} more" if rest > 0 else "")
 
 
+#: Control characters (C0, DEL, C1) -> their escapes, for :func:`shown`.
+_CONTROLS = {c: repr(chr(c))[1:-1] for c in (*range(32), *range(127, 160))}
+
+
+def shown(text: str) -> str:
+    """``text`` with control characters written as escapes (a newline as ``\\n``), so that a
+    file name holding one cannot break a one-line message or forge a second line."""
+    return text.translate(_CONTROLS)
+
+
 #: Longest message or warning line, whatever values went into it.
 LINE_CHARS = 1000
 
@@ -56,13 +69,13 @@ class OrigaknitError(Exception):
     exit_status = 1
 
     def __init__(self, message: str, *, source: str | None = None) -> None:
-        message = bounded(message)
+        message = bounded(shown(message))
         super().__init__(message)
         self.message = message
         self.source = source
 
     def __str__(self) -> str:
-        return f"{self.source}: {self.message}" if self.source else self.message
+        return f"{shown(self.source)}: {self.message}" if self.source else self.message
 
 
 class UsageError(OrigaknitError):
@@ -94,21 +107,78 @@ class ChartFileError(OrigaknitError):
     exit_status = 2
 
 
+class NotRegularFile(OSError):
+    """A path that names a device, a pipe or a socket: never read (``/dev/zero`` never ends,
+    a FIFO blocks until someone writes)."""
+
+    def __init__(self, path: str) -> None:
+        super().__init__(errno.EINVAL, "not a regular file (a device, a pipe or a socket)",
+                         path)
+
+
+class FileTooLarge(OSError):
+    """A file past the byte limit of what reads it; ``size`` is its size, or the bytes read
+    before the limit stopped the read (a file that grows while read)."""
+
+    def __init__(self, path: str, size: int) -> None:
+        super().__init__(errno.EFBIG, "too large", path)
+        self.size = size
+
+
+#: Bytes read at a time by :func:`read_limited`.
+_READ_CHUNK = 1 << 20
+
+
+def read_limited(path: str | Path, max_bytes: int) -> bytes:
+    """The bytes of the regular file at ``path``, reading at most ``max_bytes``.
+
+    The one way origaknit reads a user's file: the file is opened without blocking (a FIFO
+    would wait for a writer) and checked on its open descriptor, so a link to a device, a
+    pipe or a socket is refused before a byte is read, and the read stops at the limit
+    whatever ``stat`` said (a file that grows meanwhile). Raises ``FileNotFoundError``,
+    ``IsADirectoryError``, :class:`NotRegularFile`, :class:`FileTooLarge` or another
+    ``OSError``.
+    """
+    where = os.fspath(path)
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
+    fd = os.open(where, flags)
+    try:
+        info = os.fstat(fd)
+        if stat.S_ISDIR(info.st_mode):
+            raise IsADirectoryError(errno.EISDIR, "Is a directory", where)
+        if not stat.S_ISREG(info.st_mode):
+            raise NotRegularFile(where)
+        if info.st_size > max_bytes:
+            raise FileTooLarge(where, info.st_size)
+        chunks: list[bytes] = []
+        total = 0
+        while True:
+            chunk = os.read(fd, min(_READ_CHUNK, max_bytes + 1 - total))
+            if not chunk:
+                return b"".join(chunks)
+            chunks.append(chunk)
+            total += len(chunk)
+            if total > max_bytes:
+                raise FileTooLarge(where, total)
+    finally:
+        os.close(fd)
+
+
 def read_document(path: str | Path, error: type[OrigaknitError], noun: str, max_bytes: int,
                   too_big: Callable[[int], str]) -> bytes:
     """The bytes of the user's ``noun`` file at ``path`` (a chart file, a plan file), or
-    ``error`` in one line naming it: no such file, a folder, unreadable, or larger than
-    ``max_bytes`` (``too_big(size)`` says so before anything is read)."""
+    ``error`` in one line naming it: no such file, a folder, a device or pipe, unreadable,
+    or larger than ``max_bytes`` (``too_big(size)`` says so; see :func:`read_limited`)."""
     where = str(path)
-    path = Path(path)
     try:
-        size = path.stat().st_size
-        if size > max_bytes:
-            raise error(too_big(size), source=where)
-        return path.read_bytes()
+        return read_limited(path, max_bytes)
+    except FileTooLarge as exc:
+        raise error(too_big(exc.size), source=where) from None
     except FileNotFoundError:
         raise error("no such file", source=where) from None
     except IsADirectoryError:
         raise error(f"is a folder, not a {noun}", source=where) from None
+    except NotRegularFile:
+        raise error(f"is a device, a pipe or a socket, not a {noun}", source=where) from None
     except OSError as exc:
         raise error(f"cannot read: {exc.strerror}", source=where) from None

@@ -11,9 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import PatternError
+from ..errors import FileTooLarge, NotRegularFile, PatternError, read_limited
 from ..pattern.model import CreasePattern
-from .limits import check_size
+from .limits import MAX_FILE_BYTES, check_size
 
 
 @dataclass(frozen=True)
@@ -60,17 +60,23 @@ def read_pattern(path: str | Path, *, convention: str = "origaknit") -> CreasePa
             f"unknown file type {path.suffix or '(none)'!r}; origaknit reads {known}",
             source=str(path))
     try:
-        check_size(path.stat().st_size)
-        data = path.read_bytes()
+        data = read_limited(path, MAX_FILE_BYTES)
+    except FileTooLarge as exc:
+        try:
+            check_size(exc.size)
+        except PatternError as too_big:
+            too_big.source = str(path)
+            raise too_big from None
+        raise
     except FileNotFoundError:
         raise PatternError("no such file", source=str(path)) from None
     except IsADirectoryError:
         raise PatternError("is a directory, not a pattern file", source=str(path)) from None
+    except NotRegularFile:
+        raise PatternError("is a device, a pipe or a socket, not a pattern file",
+                           source=str(path)) from None
     except OSError as exc:
         raise PatternError(f"cannot read: {exc.strerror}", source=str(path)) from None
-    except PatternError as exc:
-        exc.source = str(path)
-        raise
     kind = found.reader
     try:
         if kind == "svg":

@@ -7,17 +7,22 @@ of two runs, even when a run is interrupted.
    into one folder take turns and never take each other's files for leftovers;
 2. leftovers of a run that was killed outright (SIGKILL, power loss) are cleared first: a
    half-done replacement is undone from its journal (earlier versions put back, new files
-   removed), and its temporary files and backups are deleted;
+   removed), and its temporary files and backups are deleted. A journal is untrusted input
+   (a folder may come from an archive or a repository): one that is not this user's, names
+   anything but this tool's files in this folder, or names them other than by its own
+   token is left in place, untouched, with a line saying how to remove it; and a target
+   whose size, mtime and inode are no longer those the journal recorded (the user edited it
+   since) is kept as it is;
 3. each file is written to a temporary file beside its target and fsynced;
 4. a journal naming every target, temporary file and backup is written and fsynced;
-5. with Ctrl-C and SIGTERM held back, earlier versions are hard-linked as backups, each
-   temporary file is renamed onto its target, the folder is fsynced and the journal
+5. with Ctrl-C, SIGTERM, SIGHUP and SIGQUIT held back, earlier versions are hard-linked
+   as backups, each temporary file is renamed onto its target, the folder is fsynced and the journal
    deleted (the commit); a failure before the commit puts every earlier version back;
 6. a signal that arrived meanwhile is delivered after the commit: the run then stops with
    every file new.
 
-Every file these steps leave behind is named ``.origaknit-<token>.*``, so recovery deletes
-only files origaknit made.
+Every file these steps leave behind is named ``.origaknit-<token>[-<n>].*``, so recovery
+deletes only files origaknit made; temporary names stay short whatever the target's.
 """
 
 from __future__ import annotations
@@ -25,19 +30,29 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import re
 import secrets
+import shlex
 import shutil
 import signal
+import stat
+import sys
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
-from ..errors import OrigaknitError
+from ..errors import OrigaknitError, bounded, quoted, read_limited, shown
 
 #: Names of the files a replacement leaves while it runs (and after a SIGKILL).
 PREFIX = ".origaknit-"
 _JOURNAL = ".journal"
-_HELD = (signal.SIGINT, signal.SIGTERM)
+#: Signals held back during the renames: each would otherwise stop the run half-way (a closed
+#: terminal sends SIGHUP, Ctrl-\ SIGQUIT).
+_HELD = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP", "SIGQUIT")
+              if hasattr(signal, name))
+JOURNAL_FORMAT = "origaknit.journal/2"
+#: Largest journal read back (one entry per output of a pattern: a few hundred bytes each).
+MAX_JOURNAL_BYTES = 1 << 20
 
 
 def _umask() -> int:
@@ -85,7 +100,8 @@ def _locked(folder: Path) -> Iterator[None]:
 
 @contextlib.contextmanager
 def signals_held() -> Iterator[None]:
-    """Hold Ctrl-C (SIGINT) and SIGTERM back for the block, then deliver them: the block
+    """Hold Ctrl-C (SIGINT), SIGTERM, SIGHUP and SIGQUIT back for the block, then deliver
+    them: the block
     runs to its end whatever the user presses. Only the main thread handles signals; in
     other threads the block runs as it is."""
     if threading.current_thread() is not threading.main_thread():
@@ -107,23 +123,36 @@ def signals_held() -> Iterator[None]:
             signal.raise_signal(sig)
 
 
-def _new_name(token: str, name: str, kind: str) -> str:
-    return f"{PREFIX}{token}.{name}.{kind}"
+def _new_name(token: str, index: int, kind: str) -> str:
+    """A temporary file's or backup's name: short whatever the target's name (a target may
+    take all 255 bytes a name may have)."""
+    return f"{PREFIX}{token}-{index}.{kind}"
 
 
-def _write_temp(folder: Path, token: str, name: str, data: bytes) -> Path:
-    """``data`` in a new temporary file beside its target, on disk, usual permissions."""
-    temp = folder / _new_name(token, name, "tmp")
+def _write_temp(folder: Path, token: str, index: int, data: bytes) -> tuple[Path, Stamp]:
+    """``data`` in a new temporary file beside its target, on disk, usual permissions; and
+    the file's stamp, which its target keeps once renamed."""
+    temp = folder / _new_name(token, index, "tmp")
     fd = os.open(temp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666 & ~_umask())
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
             handle.flush()
             os.fsync(handle.fileno())
+            stamp = _stamp(os.fstat(handle.fileno()))
     except BaseException:
         temp.unlink(missing_ok=True)
         raise
-    return temp
+    return temp, stamp
+
+
+#: What identifies one version of a file: (size, mtime in ns, inode). A rename keeps all three,
+#: and an edit or a replacement by the user changes at least one.
+Stamp = tuple[int, int, int]
+
+
+def _stamp(info: os.stat_result) -> Stamp:
+    return info.st_size, info.st_mtime_ns, info.st_ino
 
 
 def _backup(target: Path, backup: Path) -> None:
@@ -133,38 +162,137 @@ def _backup(target: Path, backup: Path) -> None:
         shutil.copy2(target, backup)
 
 
-def recover(folder: Path) -> list[str]:
-    """Undo what a killed replacement left in ``folder`` and delete its files; the names
-    of the targets put back or removed. Call it holding the folder's lock."""
+#: Endings of the names this tool writes (outputs, goldens, the manifest, generated and swatch
+#: files, diff pictures): a journal naming anything else was not written by it.
+OWN_SUFFIXES = (".json", ".txt", ".png", ".md", ".svg", ".k", ".fold")
+OWN_NAMES = (".gitignore",)
+_TOKEN = re.compile(r"[0-9a-f]{8}")
+
+
+def _plain_name(name: object) -> bool:
+    """A file name of this folder: no separator, not ``.``/``..``, not absolute, no NUL."""
+    return (isinstance(name, str) and name not in ("", ".", "..") and "/" not in name
+            and "\\" not in name and "\0" not in name and os.sep not in name)
+
+
+def own_name(name: object) -> bool:
+    """Whether ``name`` is a plain name of a file this tool writes."""
+    return _plain_name(name) and (str(name).endswith(OWN_SUFFIXES) or name in OWN_NAMES)
+
+
+class Refused(Exception):
+    """A journal recovery does not act on; the message says why."""
+
+
+def _journal_entries(folder: Path, name: str) -> list[tuple[str, str, str | None, Stamp]]:
+    """The checked entries of the journal ``name`` in ``folder``: (target, temp, backup,
+    stamp of the new file). A journal is untrusted input (a folder may come from anywhere):
+    it must be this user's regular file, named by its own token, and name only this tool's
+    files in this folder, with the temporary and backup names of that token."""
+    token = name[len(PREFIX):-len(_JOURNAL)]
+    if not _TOKEN.fullmatch(token):
+        raise Refused("its name is not one origaknit gives")
+    try:
+        info = os.lstat(folder / name)
+    except OSError as exc:
+        raise Refused(f"cannot be read ({exc.strerror})") from None
+    if not stat.S_ISREG(info.st_mode):
+        raise Refused("is not a regular file")
+    if hasattr(os, "geteuid") and info.st_uid != os.geteuid():
+        raise Refused("belongs to another user")
+    try:
+        text = read_limited(folder / name, MAX_JOURNAL_BYTES).decode("utf-8", "surrogateescape")
+        body = json.loads(text)
+        assert body["format"] == JOURNAL_FORMAT and body["token"] == token
+        entries = body["entries"]
+        assert isinstance(entries, list)
+    except (OSError, ValueError, KeyError, TypeError, AssertionError):
+        if not any(n.startswith(f"{PREFIX}{token}-") and n.endswith(".bak")
+                   for n in os.listdir(folder)):
+            return []  # torn while written (it is written before any backup or rename)
+        raise Refused("cannot be parsed as an origaknit journal") from None
+    checked = []
+    for index, entry in enumerate(entries):
+        try:
+            target, temp, backup = entry["target"], entry["temp"], entry["backup"]
+            size, mtime, inode = (int(v) for v in entry["stamp"])
+        except (KeyError, TypeError, ValueError):
+            raise Refused("cannot be parsed as an origaknit journal") from None
+        if not own_name(target):
+            raise Refused(f"names {quoted(target)}, not a file origaknit writes here")
+        if temp != _new_name(token, index, "tmp") or backup not in (
+                None, _new_name(token, index, "bak")):
+            raise Refused("names temporary files that are not its own")
+        if os.path.isdir(folder / target) and not os.path.islink(folder / target):
+            raise Refused(f"names the folder {quoted(target)}")
+        checked.append((target, temp, backup, (size, mtime, inode)))
+    return checked
+
+
+def _undo(folder: Path, entries: list[tuple[str, str, str | None, Stamp]],
+          notes: list[str]) -> list[str]:
+    """Put back what the journal's replacement changed; a target changed since (the user
+    edited or replaced it) is kept as it is, with a note."""
+    undone = []
+    for target, temp, backup, stamp in entries:
+        if os.path.lexists(folder / temp):
+            continue  # never renamed: the target is still its earlier version
+        try:
+            now = _stamp(os.lstat(folder / target))
+        except OSError:
+            now = None
+        if now != stamp:
+            if now is not None:
+                notes.append(f"{shown(str(folder / target))}: not the file an interrupted run "
+                             "wrote there (edited or replaced since), so kept as it is")
+            continue
+        if backup is not None and os.path.lexists(folder / backup):
+            os.replace(folder / backup, folder / target)
+        elif backup is None:
+            (folder / target).unlink()
+        else:
+            continue
+        undone.append(target)
+    return undone
+
+
+def recover(folder: Path, notes: list[str] | None = None) -> list[str]:
+    """Undo what a killed replacement left in ``folder`` and delete its files; the names of
+    the targets put back or removed. A journal that cannot be trusted is left in place with
+    everything it names, and a line in ``notes`` (printed when None) says how to remove it.
+    Call it holding the folder's lock."""
     try:
         names = [e.name for e in os.scandir(folder) if e.name.startswith(PREFIX)]
     except OSError:
         return []
     if not names:
         return []
+    said: list[str] = []
     undone: list[str] = []
+    kept: set[str] = set()
     for journal in sorted(n for n in names if n.endswith(_JOURNAL)):
+        token = journal[len(PREFIX):-len(_JOURNAL)]
         try:
-            entries = json.loads((folder / journal).read_text("utf-8"))["entries"]
-        except (OSError, ValueError, KeyError, TypeError):
-            entries = []  # torn while written: nothing was renamed yet
-        for entry in entries if isinstance(entries, list) else []:
-            try:
-                target, temp = folder / entry["target"], folder / entry["temp"]
-                backup = folder / entry["backup"] if entry.get("backup") else None
-            except (KeyError, TypeError):
-                continue
-            if temp.exists():
-                continue  # never renamed: the target is still its earlier version
-            if backup is not None and backup.exists():
-                os.replace(backup, target)
-            elif backup is None:
-                target.unlink(missing_ok=True)
-            undone.append(target.name)
+            undone += _undo(folder, _journal_entries(folder, journal), said)
+        except (Refused, OSError) as exc:
+            reason = str(exc) if isinstance(exc, Refused) else f"cannot be undone ({exc})"
+            kept.add(token)
+            path = shlex.quote(str(folder / journal))
+            said.append(f"{shown(str(folder / journal))}: a recovery journal that {reason}; "
+                        f"nothing it names was touched; if no origaknit run is writing here, "
+                        f"remove it with: rm {shown(path)}")
     for name in names:
+        if any(name.startswith(f"{PREFIX}{token}") for token in kept):
+            continue
         with contextlib.suppress(OSError):
-            (folder / name).unlink()
+            if not os.path.isdir(folder / name) or os.path.islink(folder / name):
+                (folder / name).unlink()
     _fsync_folder(folder)
+    if notes is None:
+        for line in said:
+            sys.stderr.write(f"origaknit: warning: {bounded(line)}\n")
+    else:
+        notes.extend(said)
     return undone
 
 
@@ -172,40 +300,62 @@ def replace_all(files: dict[Path, bytes], folder: Path) -> None:
     """Put every file in place or none (see the module docstring); all targets lie in
     ``folder``."""
     folder = Path(folder)
-    token = secrets.token_hex(4)
-    temps: dict[Path, Path] = {}
-    backups: dict[Path, Path] = {}
-    journal = folder / f"{PREFIX}{token}{_JOURNAL}"
     try:
         with _locked(folder):
             recover(folder)
-            try:
-                for target, data in files.items():
-                    temps[target] = _write_temp(folder, token, target.name, data)
-                entries = []
-                for target in files:
-                    backup = folder / _new_name(token, target.name, "bak") \
-                        if target.exists() else None
-                    if backup is not None:
-                        backups[target] = backup
-                    entries.append({"target": target.name, "temp": temps[target].name,
-                                    "backup": backup.name if backup else None})
-                _write_journal(journal, entries)
-                with signals_held():
-                    _commit(folder, temps, backups, journal)
-            finally:
-                for path in (*temps.values(), *backups.values(), journal):
-                    with contextlib.suppress(OSError):
-                        path.unlink()
+            _replace(files, folder)
     except OSError as exc:
         raise OrigaknitError(f"cannot write outputs: {exc.strerror or exc}",
                              source=str(folder)) from None
 
 
-def _write_journal(journal: Path, entries: list[dict[str, str | None]]) -> None:
+def update_bytes(path: str | Path, change: Callable[[bytes | None], bytes],
+                 max_bytes: int) -> None:
+    """Rewrite the file ``path`` as ``change`` makes it from its bytes (None: no such file),
+    under its folder's lock, so that two runs updating it at once both count."""
+    target = Path(path)
+    try:
+        with _locked(target.parent):
+            recover(target.parent)
+            try:
+                data: bytes | None = read_limited(target, max_bytes)
+            except FileNotFoundError:
+                data = None
+            _replace({target: change(data)}, target.parent)
+    except OSError as exc:
+        raise OrigaknitError(f"cannot write: {exc.strerror or exc}",
+                             source=str(target)) from None
+
+
+def _replace(files: dict[Path, bytes], folder: Path) -> None:
+    """:func:`replace_all` with the folder's lock held and its leftovers cleared."""
+    token = secrets.token_hex(4)
+    temps: dict[Path, Path] = {}
+    backups: dict[Path, Path] = {}
+    journal = folder / f"{PREFIX}{token}{_JOURNAL}"
+    try:
+        entries: list[dict[str, object]] = []
+        for index, (target, data) in enumerate(files.items()):
+            temps[target], stamp = _write_temp(folder, token, index, data)
+            backup = folder / _new_name(token, index, "bak") if target.exists() else None
+            if backup is not None:
+                backups[target] = backup
+            entries.append({"target": target.name, "temp": temps[target].name,
+                            "backup": backup.name if backup else None, "stamp": list(stamp)})
+        _write_journal(journal, token, entries)
+        with signals_held():
+            _commit(folder, temps, backups, journal)
+    finally:
+        for path in (*temps.values(), *backups.values(), journal):
+            with contextlib.suppress(OSError):
+                path.unlink()
+
+
+def _write_journal(journal: Path, token: str, entries: list[dict[str, object]]) -> None:
     fd = os.open(journal, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666 & ~_umask())
-    with os.fdopen(fd, "w", encoding="utf-8") as handle:
-        json.dump({"format": "origaknit.journal", "entries": entries}, handle)
+    with os.fdopen(fd, "w", encoding="utf-8", errors="surrogateescape") as handle:
+        json.dump({"format": JOURNAL_FORMAT, "token": token, "entries": entries}, handle,
+                  ensure_ascii=False)
         handle.flush()
         os.fsync(handle.fileno())
     _fsync_folder(journal.parent)

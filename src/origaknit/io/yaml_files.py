@@ -19,7 +19,7 @@ from typing import Any
 
 import yaml
 
-from ..errors import OrigaknitError, clipped
+from ..errors import FileTooLarge, NotRegularFile, OrigaknitError, clipped, read_limited
 
 #: Largest user YAML file read at all (bytes): real ones are a few KB.
 MAX_YAML_BYTES = 1024 * 1024
@@ -127,15 +127,17 @@ def read_yaml(path: str | Path, what: str,
     """The YAML document in the user's file ``path``; ``what`` names it in messages."""
     where = str(path)
     try:
-        size = Path(path).stat().st_size
-        if size > MAX_YAML_BYTES:
-            raise error(f"the {what} is {size:,} bytes; origaknit reads YAML files up to "
-                        f"{MAX_YAML_BYTES:,}", source=where)
-        text = Path(path).read_text("utf-8")
+        text = read_limited(path, MAX_YAML_BYTES).decode("utf-8")
+    except FileTooLarge as exc:
+        raise error(f"the {what} is {exc.size:,} bytes; origaknit reads YAML files up to "
+                    f"{MAX_YAML_BYTES:,}", source=where) from None
     except FileNotFoundError:
         raise error(f"{what} not found", source=where) from None
     except IsADirectoryError:
         raise error(f"the {what} is a folder, not a file", source=where) from None
+    except NotRegularFile:
+        raise error(f"the {what} is a device, a pipe or a socket, not a file",
+                    source=where) from None
     except (OSError, UnicodeDecodeError) as exc:
         reason = exc.strerror if isinstance(exc, OSError) else "not UTF-8 text"
         raise error(f"cannot read {what}: {reason}", source=where) from None

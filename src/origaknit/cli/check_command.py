@@ -50,7 +50,7 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
     Exit status 1 on any changed chart, new pattern without a golden, extra golden, bad
     golden, or pattern that does not compile; with --update, only for the last.
     """
-    from ..errors import OrigaknitError
+    from ..errors import OrigaknitError, listed, shown
     from .batch import run
     from .golden_check import (
         CHECK_ORDER,
@@ -60,9 +60,11 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
         check_layout,
         extra_goldens,
         golden_key,
-        read_manifest,
+        golden_path,
+        manifest_entries,
+        outside_reason,
+        update_manifest,
         write_gitignore,
-        write_manifest,
     )
 
     if prune and not update:
@@ -72,7 +74,7 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
     default_inputs = not patterns
     if default_inputs:
         patterns, recursive = (".",), True
-    planned = plan_jobs(patterns, cli_settings, recursive, no_project)
+    planned = plan_jobs(patterns, cli_settings, recursive, no_project, quiet)
     golden = Path(golden_dir)
     if golden.exists() and not golden.is_dir():
         fail(usage(f"{golden_dir}: is a file, not a golden folder"))
@@ -87,6 +89,16 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
     kept: set[str] = set()
     work = CheckWork(golden_dir, output_dir, update, dry_run)
     limit = time_limit(timeout, len(planned))
+    # goldens about to be written are listed first, so that a run killed before its end
+    # leaves none that check would neither report nor prune
+    listed_first = [golden_key(job) for job in planned
+                    if not golden_path(golden, job).exists()
+                    and outside_reason(golden, golden_key(job)) is None]
+    if update and not dry_run and listed_first:
+        try:
+            update_manifest(golden, add=listed_first)
+        except OrigaknitError as exc:
+            fail(exc)
     progress.show()
     for result in run(planned, work, workers=workers(jobs), timeout=limit):
         progress.step()
@@ -96,17 +108,25 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
             kept.add(golden_key(result.job))
         if status == "same" or status in ("new", "updated", "unchanged"):
             if not quiet:
-                progress.echo(f"{result.job.source}: {_UPDATE_WORDS.get(status, status)}"
+                progress.echo(f"{shown(str(result.job.source))}: "
+                              f"{_UPDATE_WORDS.get(status, status)}"
                               + (" (dry run)" if dry_run and status != "unchanged" else ""))
         else:
             progress.echo(result.extra["report"])
         progress.show()
     progress.clear()
     folders = any(Path(p).is_dir() for p in patterns)
+    refused = manifest_entries(golden)[1]
+    if refused:
+        click.echo(f"origaknit: warning: {shown(str(golden / 'origaknit-goldens.txt'))}: "
+                   f"{len(refused)} entr{'y' if len(refused) == 1 else 'ies'} refused "
+                   f"({shown(listed([repr(k) for k in refused], 3))}): not plain paths inside "
+                   "the golden folder reached through no link; nothing they name is touched",
+                   err=True)
     extras = extra_goldens(golden, planned, recursive=recursive) if folders else []
     removed = _prune(golden, extras, dry_run) if update and prune else []
     for key in extras:
-        path = golden / key
+        path = shown(str(golden / key))
         if key in removed:
             click.echo(f"{path}: {'would be removed' if dry_run else 'removed'} (no pattern "
                        "compiles to it)")
@@ -116,10 +136,9 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
             click.echo(f"{path}: extra golden: no pattern compiles to it{hint}")
     if removed:
         tally["removed"] = len(removed)
-    if update and not dry_run and (kept or removed):
+    if update and not dry_run and (kept or removed or listed_first):
         try:
-            listed = read_manifest(golden)
-            write_manifest(golden, (listed - set(removed)) | kept)
+            update_manifest(golden, add=kept, drop=removed, gone=listed_first)
             write_gitignore(golden)
         except OrigaknitError as exc:
             fail(exc)
@@ -141,10 +160,12 @@ _UPDATE_WORDS = {"new": "golden written (new)", "updated": "golden updated",
 def _prune(golden: Path, extras: list[str], dry_run: bool) -> list[str]:
     """Delete the extra goldens (listed in the manifest, so check wrote them); with
     ``dry_run`` only name them."""
+    from .golden_check import outside_reason
+
     removed = []
     for key in extras:
         path = golden / key
-        if not path.is_file():
+        if outside_reason(golden, key) is not None or not path.is_file():
             continue
         if not dry_run:
             try:

@@ -13,7 +13,7 @@ import os
 from collections.abc import Iterable
 from pathlib import Path, PurePosixPath
 
-from ..errors import OrigaknitError, UsageError
+from ..errors import OrigaknitError, UsageError, read_limited, shown
 from ..io import PATTERN_FORMATS
 from ..knit.chart import Chart, read_chart
 from .batch import OUT_OF_MEMORY, Job, Result, compile_job, error_line, internal_error
@@ -33,8 +33,11 @@ GOLDEN_SUFFIX = ".chart.json"
 CHECK_ORDER = ("same", "changed", "new (no golden)", "no longer compiles", "does not compile",
                "bad golden", "extra golden")
 UPDATE_ORDER = ("new", "updated", "unchanged", "no longer compiles", "does not compile",
-                "removed")
-FAILED_TO_COMPILE = ("no longer compiles", "does not compile")
+                "not written", "removed")
+#: An update's failures: the statuses that make its exit status 1.
+FAILED_TO_COMPILE = ("no longer compiles", "does not compile", "not written")
+#: Largest manifest read (a line per golden: a million goldens fit).
+MAX_MANIFEST_BYTES = 64 * 1024 * 1024
 
 
 def golden_key(job: Job) -> str:
@@ -129,6 +132,12 @@ class CheckWork:
         from ..io.atomic import write_bytes
         from ..tools.chart_diff import compare
 
+        why = outside_reason(Path(self.golden_dir), golden_key(result.job))
+        if why is not None:
+            result.extra = {"status": "not written",
+                            "report": f"{shown(str(result.job.source))}: golden not written: "
+                                      f"{shown(str(golden))} {why}"}
+            return result
         status = "new"
         if golden.is_file():
             try:
@@ -136,32 +145,97 @@ class CheckWork:
             except OrigaknitError:
                 status = "updated"  # an unreadable golden is rewritten
         if status != "unchanged" and not self.dry_run:
-            write_bytes(golden, chart.to_json().encode("utf-8"))
+            try:
+                write_bytes(golden, chart.to_json().encode("utf-8"))
+            except OrigaknitError as exc:
+                result.extra = {"status": "not written",
+                                "report": f"{shown(str(result.job.source))}: golden not "
+                                          f"written: {exc}"}
+                return result
         result.extra = {"status": status, "report": ""}
         return result
 
 
-def read_manifest(golden_dir: Path) -> set[str]:
-    """The goldens check wrote into ``golden_dir``; only safe entries (relative, inside the
-    folder, ``.chart.json``) are kept, so an edited manifest cannot point prune elsewhere."""
+def outside_reason(golden_dir: Path, key: str) -> str | None:
+    """Why the golden ``key`` would lie outside ``golden_dir`` (None: it lies inside): a
+    link on the way (a linked subfolder, a linked golden) would take a write or a delete
+    out of the folder, so none is followed."""
+    if not safe_key(key):
+        return "is not a plain path inside the golden folder"
+    at = golden_dir
+    for part in PurePosixPath(key).parts:
+        at = at / part
+        if at.is_symlink():
+            return f"goes through the link {shown(str(at))}; check never follows links"
     try:
-        text = (golden_dir / MANIFEST).read_text("utf-8")
-    except (OSError, UnicodeDecodeError):
-        return set()
-    return {line.strip() for line in text.splitlines() if _safe_key(line.strip())}
+        if not _inside(at.resolve(), golden_dir.resolve()):
+            return "lies outside the golden folder"
+    except (OSError, RuntimeError):
+        return "cannot be resolved"
+    return None
 
 
-def _safe_key(key: str) -> bool:
+def manifest_entries(golden_dir: Path) -> tuple[set[str], list[str]]:
+    """The goldens check wrote into ``golden_dir`` (the manifest's entries that are relative
+    plain paths inside it, reached through no link), and the entries refused."""
+    try:
+        data = read_limited(golden_dir / MANIFEST, MAX_MANIFEST_BYTES)
+    except OSError:
+        return set(), []
+    keys: set[str] = set()
+    refused: list[str] = []
+    for line in _lines(data):
+        if not line or line.startswith("#"):
+            continue
+        if outside_reason(golden_dir, line) is None:
+            keys.add(line)
+        else:
+            refused.append(line)
+    return keys, refused
+
+
+def read_manifest(golden_dir: Path) -> set[str]:
+    """The goldens check wrote into ``golden_dir`` (see :func:`manifest_entries`)."""
+    return manifest_entries(golden_dir)[0]
+
+
+def _lines(data: bytes) -> list[str]:
+    """The manifest's lines; a name that is not UTF-8 keeps its bytes (surrogate escapes),
+    so one such name neither fails the read nor drops the other entries."""
+    return [line.strip() for line in data.decode("utf-8", "surrogateescape").splitlines()]
+
+
+def safe_key(key: str) -> bool:
+    """A manifest key that is a relative plain path ending in ``.chart.json``: no ``..``,
+    not absolute, no backslash, no control character (a newline would split the line)."""
     path = PurePosixPath(key)
     return (bool(key) and not key.startswith("#") and not path.is_absolute()
-            and ".." not in path.parts and "\\" not in key and key.endswith(GOLDEN_SUFFIX))
+            and ".." not in path.parts and "\\" not in key and key.endswith(GOLDEN_SUFFIX)
+            and shown(key) == key)
 
 
-def write_manifest(golden_dir: Path, keys: Iterable[str]) -> None:
-    from ..io.atomic import write_bytes
+def update_manifest(golden_dir: Path, add: Iterable[str] = (), drop: Iterable[str] = (),
+                    gone: Iterable[str] = ()) -> None:
+    """Add and drop manifest entries, under the golden folder's lock, on the manifest as
+    it is then (two updates at once both count); ``gone`` entries are dropped when their
+    golden is not there (listed before being written, by a run that then wrote none)."""
+    from ..io.atomic import update_bytes
 
-    body = "".join(f"{key}\n" for key in sorted(set(keys)))
-    write_bytes(golden_dir / MANIFEST, (_MANIFEST_HEAD + body).encode("utf-8"))
+    added, dropped = {k for k in add if safe_key(k)}, set(drop)
+    missing = {k for k in gone if not (golden_dir / k).is_file()}
+
+    def change(data: bytes | None) -> bytes:
+        listed = {line for line in _lines(data or b"") if safe_key(line)}
+        keys = (listed - dropped - missing) | added
+        body = "".join(f"{key}\n" for key in sorted(keys))
+        return (_MANIFEST_HEAD + body).encode("utf-8", "surrogateescape")
+
+    try:
+        golden_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OrigaknitError(f"cannot create the golden folder: {exc.strerror}",
+                             source=str(golden_dir)) from None
+    update_bytes(golden_dir / MANIFEST, change, MAX_MANIFEST_BYTES)
 
 
 def write_gitignore(golden_dir: Path) -> Path | None:

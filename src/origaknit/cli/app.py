@@ -23,7 +23,9 @@ CONTEXT = {"help_option_names": ["-h", "--help"], "max_content_width": 100}
 
 
 def error(message: str) -> None:
-    click.echo(f"origaknit: error: {message}", err=True)
+    from ..errors import shown
+
+    click.echo(f"origaknit: error: {shown(message)}", err=True)
 
 
 def fail(exc: Exception) -> NoReturn:
@@ -188,15 +190,18 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
 
 
 def plan_jobs(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bool,
-              no_project: bool) -> list[Any]:
-    """Plan the jobs, checking every option that can be checked before compiling anything."""
+              no_project: bool, quiet: bool = False) -> list[Any]:
+    """Plan the jobs, checking every option that can be checked before compiling anything;
+    a file found under two names is noted (unless ``quiet``)."""
     from ..errors import OrigaknitError
     from ..options import from_names
     from .batch import plan
 
     try:
         from_names({k: v for k, v in cli_settings.items() if v is not None})  # the flags alone
-        jobs = plan(patterns, cli_settings, recursive=recursive, use_project=not no_project)
+        notes: list[str] = []
+        jobs = plan(patterns, cli_settings, recursive=recursive, use_project=not no_project,
+                    notes=notes)
         for job in jobs:
             try:
                 job.options.check()
@@ -206,6 +211,8 @@ def plan_jobs(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive
                 raise
     except OrigaknitError as exc:
         fail(exc)
+    for note in notes if not quiet else ():
+        click.echo(f"origaknit: note: {note}", err=True)
     if not jobs:
         fail(usage("no pattern files (.svg, .fold, .cp, .opx) found"))
     return jobs

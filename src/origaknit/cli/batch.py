@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import OrigaknitError, UsageError, listed
+from ..errors import OrigaknitError, UsageError, listed, shown
 from ..io import PATTERN_FORMATS
 from ..options import CompileOptions
 from .project import options_for
@@ -79,9 +79,15 @@ def _is_pattern(path: Path) -> bool:
     return path.is_file() and path.suffix.lower() in PATTERN_FORMATS
 
 
-def collect(inputs: Iterable[str], *, recursive: bool = False) -> list[tuple[Path, str]]:
-    """Expand files, folders and globs into (pattern file, output subfolder), sorted."""
+def collect(inputs: Iterable[str], *, recursive: bool = False,
+            notes: list[str] | None = None) -> list[tuple[Path, str]]:
+    """Expand files, folders and globs into (pattern file, output subfolder), sorted.
+
+    A file found under several names (a link beside the file it names) is one pattern,
+    compiled once under the name that is no link, so that its golden and outputs keep the
+    real file's name; ``notes`` gets a line per name left out."""
     found: dict[Path, tuple[Path, str]] = {}
+    aliases: dict[Path, set[Path]] = {}
 
     def add(path: Path, root: Path | None) -> None:
         subdir = ""
@@ -90,7 +96,16 @@ def collect(inputs: Iterable[str], *, recursive: bool = False) -> list[tuple[Pat
             # still mirrors to the subfolder it appears as
             rel = Path(os.path.relpath(path.parent, root))
             subdir = "" if str(rel) == "." or rel.parts[:1] == ("..",) else rel.as_posix()
-        found.setdefault(path.resolve(), (path, subdir))
+        real = path.resolve()
+        had = found.get(real)
+        if had is None:
+            found[real] = (path, subdir)
+            return
+        if had[0] == path:
+            return
+        aliases.setdefault(real, set()).update((path, had[0]))
+        if _alias_rank(path) < _alias_rank(had[0]):
+            found[real] = (path, subdir)
 
     for text in inputs:
         path = Path(text)
@@ -109,7 +124,21 @@ def collect(inputs: Iterable[str], *, recursive: bool = False) -> list[tuple[Pat
                 add(match, root)
         else:
             add(path, None)  # a missing or odd file is reported by its compile
+    for real, names in sorted(aliases.items()):
+        kept = found[real][0]
+        left = sorted(str(n) for n in names if n != kept)
+        if notes is not None:
+            notes.append(f"{shown(listed(left))} and {shown(str(kept))} are one file; "
+                         f"compiled once, as {shown(str(kept))}")
     return sorted(found.values(), key=lambda item: (item[1], str(item[0])))
+
+
+def _alias_rank(path: Path) -> tuple[bool, int, str]:
+    """Which of a file's names to compile it under: one that is no link, then the one with
+    the fewest links in its folders, then the first by name (the same whatever the walk's
+    order)."""
+    links = sum(1 for p in (path, *path.parents) if p.is_symlink())
+    return path.is_symlink(), links, str(path)
 
 
 def skipped_folders(inputs: Iterable[str], recursive: bool) -> list[str]:
@@ -147,10 +176,11 @@ def _static_root(pattern: str) -> Path:
 
 
 def plan(inputs: Iterable[str], cli: Mapping[str, Any], *, recursive: bool = False,
-         use_project: bool = True) -> list[Job]:
-    """Jobs for the inputs, refusing two inputs that would write the same output name."""
+         use_project: bool = True, notes: list[str] | None = None) -> list[Job]:
+    """Jobs for the inputs, refusing two inputs that would write the same output name;
+    ``notes`` gets the names of files found twice (see :func:`collect`)."""
     jobs = []
-    for path, subdir in collect(inputs, recursive=recursive):
+    for path, subdir in collect(inputs, recursive=recursive, notes=notes):
         try:
             options = options_for(path, cli, use_project=use_project)
         except UsageError as exc:
@@ -186,8 +216,8 @@ def internal_error(exc: Exception) -> str:
 def error_line(job: Job, exc: OrigaknitError) -> str:
     """One line naming the pattern once: its path, then the cause."""
     if exc.source in (None, str(job.source), job.source.name):
-        return f"{job.source}: {exc.message}"
-    return f"{job.source}: {exc}"
+        return f"{shown(str(job.source))}: {exc.message}"
+    return f"{shown(str(job.source))}: {exc}"
 
 
 def _compile_and_write(job: Job, output_dir: str) -> Result:

@@ -177,3 +177,188 @@ def test_hangup_and_quit_are_held_through_the_renames(name):
     finally:
         signal.signal(sig, previous)
     assert caught == ["inside", "after"]
+
+
+# --- 2. check --update --prune never follows a link out of the golden folder ---------------
+
+@pytest.fixture
+def checked(tmp_path, monkeypatch):
+    """patterns/{a,sub/b}.svg with goldens written, and a folder outside the golden one."""
+    pats = tmp_path / "patterns"
+    (pats / "sub").mkdir(parents=True)
+    shutil.copy(BASE, pats / "a.svg")
+    shutil.copy(PATTERNS / "slash-valley.svg", pats / "sub" / "b.svg")
+    monkeypatch.chdir(tmp_path)
+    assert run("check", "golden", "patterns", "-r", "-g", "3.2x4.1", "--update", "-q",
+               "-j", "1").exit_code == 0
+    outside = tmp_path / "outside"
+    outside.mkdir()
+    return tmp_path / "golden", outside
+
+
+def test_update_and_prune_never_follow_a_linked_subfolder_out(checked):
+    golden, outside = checked
+    (outside / "b.chart.json").write_text("the user's")
+    (outside / "gone.chart.json").write_text("the user's too")
+    shutil.rmtree(golden / "sub")
+    (golden / "sub").symlink_to(outside)
+    manifest = golden / "origaknit-goldens.txt"
+    manifest.write_text(manifest.read_text() + "sub/gone.chart.json\n")
+    result = run("check", "golden", "patterns", "-r", "-g", "3.2x4.1", "--update", "--prune",
+                 "-j", "1")
+    assert result.exit_code == 1 and "Traceback" not in result.output
+    assert "golden not written" in result.output and "never follows links" in result.output
+    assert (outside / "b.chart.json").read_text() == "the user's"
+    assert (outside / "gone.chart.json").read_text() == "the user's too"
+
+
+def test_tampered_manifest_entries_are_refused_and_said(checked):
+    golden, outside = checked
+    (outside / "x.chart.json").write_text("keep")
+    (golden / "link.chart.json").symlink_to(outside / "x.chart.json")
+    manifest = golden / "origaknit-goldens.txt"
+    manifest.write_text(manifest.read_text() + f"../outside/x.chart.json\n{outside}/x.chart"
+                        ".json\nlink.chart.json\n")
+    result = run("check", "golden", "patterns", "-r", "-g", "3.2x4.1", "--update", "--prune",
+                 "-j", "1")
+    assert result.exit_code == 0
+    warned = lines_of(result.output, "warning")
+    assert len(warned) == 1 and "3 entries refused" in warned[0]
+    assert (outside / "x.chart.json").read_text() == "keep"
+    assert (golden / "link.chart.json").is_symlink()
+    assert "outside" not in manifest.read_text()
+
+
+# --- 3. a link beside the file it names is one pattern --------------------------------------
+
+def test_a_link_alias_is_counted_once_and_prune_keeps_the_real_golden(checked):
+    golden, _ = checked
+    (golden.parent / "patterns" / "0-alias.svg").symlink_to("a.svg")
+    result = run("check", "golden", "patterns", "-r", "-g", "3.2x4.1", "--update", "--prune",
+                 "-j", "1")
+    assert result.exit_code == 0
+    notes = lines_of(result.output, "note")
+    assert len(notes) == 1 and "0-alias.svg" in notes[0] and "one file" in notes[0]
+    assert (golden / "a.chart.json").exists() and not (golden / "0-alias.chart.json").exists()
+    assert "check: 2 unchanged" in result.output
+
+
+# --- 10, 13, 14: names the manifest must hold, goldens that cannot be written, two updates
+
+def test_a_name_that_is_not_utf8_is_listed_and_keeps_the_other_entries(checked):
+    golden, _ = checked
+    odd = os.fsdecode(b"patterns/odd\xff.svg")
+    shutil.copy(BASE, odd)
+    result = run("check", "golden", "patterns", "-r", "-g", "3.2x4.1", "--update", "-j", "1")
+    assert result.exit_code == 0 and "Traceback" not in result.output
+    listed = (golden / "origaknit-goldens.txt").read_bytes()
+    assert b"odd\xff.chart.json\n" in listed and b"sub/b.chart.json\n" in listed
+    again = run("check", "golden", "patterns", "-r", "-g", "3.2x4.1", "--update", "-j", "1")
+    assert again.exit_code == 0 and (golden / "origaknit-goldens.txt").read_bytes() == listed
+
+
+def test_a_golden_that_cannot_be_written_is_said_so_not_an_internal_error(checked):
+    golden, _ = checked
+    (golden / "a.chart.json").unlink()
+    (golden / "a.chart.json").mkdir()
+    result = run("check", "golden", "patterns", "-r", "-g", "3.2x4.1", "--update", "-j", "1")
+    assert result.exit_code == 1 and "internal error" not in result.output
+    assert "golden not written" in result.output and "1 not written" in result.output
+
+
+def test_a_newline_in_a_name_stays_on_one_line(tmp_path):
+    (tmp_path / "two\nlines.svg").write_text("<svg")
+    result = run("compile", tmp_path / "two\nlines.svg", "-g", "3.2x4.1", "-q", "-o", tmp_path)
+    assert result.exit_code != 0
+    (line,) = [ln for ln in result.output.splitlines() if ln]
+    assert "two\\nlines.svg" in line
+
+
+def test_two_updates_at_once_keep_both_runs_entries(tmp_path):
+    from origaknit.cli.golden_check import read_manifest, update_manifest
+
+    golden = tmp_path / "golden"
+    pid = os.fork()
+    if pid == 0:  # pragma: no cover - the child
+        try:
+            for k in range(30):
+                update_manifest(golden, add=[f"child{k}.chart.json"])
+        finally:
+            os._exit(0)
+    for k in range(30):
+        update_manifest(golden, add=[f"parent{k}.chart.json"])
+    os.waitpid(pid, 0)
+    assert len(read_manifest(golden)) == 60
+
+
+def test_goldens_are_listed_before_they_are_written(checked, monkeypatch):
+    from origaknit.cli import golden_check
+
+    golden, _ = checked
+    shutil.copy(BASE, golden.parent / "patterns" / "c.svg")
+    listed_then = []
+
+    def write_and_look(path, data):
+        listed_then.append(golden_check.read_manifest(golden))
+        raise SystemExit(9)  # the run dies while writing the golden
+
+    monkeypatch.setattr("origaknit.io.atomic.write_bytes", write_and_look)
+    result = run("check", "golden", "patterns", "-r", "-g", "3.2x4.1", "--update", "-j", "1",
+                 "--timeout", "0")
+    assert result.exit_code == 9 and "c.chart.json" in listed_then[0]
+
+
+# --- 4. project files another user could have written; files that are no settings file -----
+
+def test_a_project_file_writable_by_all_is_not_applied(folder):
+    work, _ = folder
+    project = work / "origaknit.yaml"
+    project.write_text("gauge: 3.2x4.1\n")
+    project.chmod(0o666)
+    result = run("compile", "p.svg", "-q")
+    assert result.exit_code == 1 and "project file not applied" in result.output
+    assert "--no-project" in result.output
+
+
+def test_a_rules_line_naming_a_system_file_echoes_none_of_it(folder, tmp_path):
+    work, _ = folder
+    secret = tmp_path / "shadow"
+    secret.write_text("root:$6$secret:20228:0:99999:7:::\nbin:*:20228:0:99999:7:::\n")
+    (work / "origaknit.yaml").write_text(f"rules: {secret}\n")
+    result = run("compile", "p.svg", "-g", "3.2x4.1", "-q")
+    assert result.exit_code == 1 and "secret" not in result.output.replace(str(secret), "")
+    assert "20228" not in result.output
+
+
+# --- 5. devices and pipes are refused before a byte is read ---------------------------------
+
+@pytest.mark.parametrize("where", ["pattern", "--rules", "--machine", "--convention", "rules:",
+                                   "manifest", "diff"])
+@pytest.mark.parametrize("kind", ["device", "fifo"])
+def test_a_device_or_a_fifo_is_refused_at_once(folder, where, kind):
+    work, _ = folder
+    odd = work / ("odd.svg" if where == "pattern" else "odd.yaml")
+    if kind == "device":
+        odd.symlink_to("/dev/zero")
+    else:
+        os.mkfifo(odd)
+    args = {"pattern": [odd], "--rules": ["p.svg", "--rules", odd],
+            "--machine": ["p.svg", "--machine", odd],
+            "--convention": ["p.svg", "--convention", odd], "rules:": ["p.svg"]}
+    if where == "rules:":
+        (work / "origaknit.yaml").write_text(f"rules: {odd}\n")
+    if where == "diff":
+        result = run("diff", odd, odd)
+        assert result.exit_code == 2 and "a device, a pipe or a socket" in result.output
+        return
+    if where == "manifest":
+        assert run("check", "golden", "p.svg", "-g", "3.2x4.1", "--update").exit_code == 0
+        manifest = work / "golden" / "origaknit-goldens.txt"
+        manifest.unlink()
+        odd.rename(manifest) if kind == "fifo" else manifest.symlink_to("/dev/zero")
+        result = run("check", "golden", "p.svg", "-g", "3.2x4.1", "--update")
+        assert result.exit_code == 1 and "Traceback" not in result.output
+        return
+    result = run("compile", *args[where], "-g", "3.2x4.1", "-q")
+    assert result.exit_code in (1, 2)
+    assert "a device, a pipe or a socket" in result.output

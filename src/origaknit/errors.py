@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import errno
 import os
+import re
 import stat
 from collections.abc import Callable
 from pathlib import Path
@@ -37,6 +38,19 @@ def listed(items: list[str], limit: int = 5, sep: str = ", ", last: str = " and 
     shown = sep.join(clipped(str(item)) for item in items[:limit])
     rest = (len(items) if total is None else total) - limit
     return shown + (f"{last}{rest} more" if rest > 0 else "")
+
+
+#: What a key of a user's YAML file looks like when it is shown in a message.
+_KEY_SHAPE = re.compile(r"[A-Za-z0-9_. -]{1,40}")
+
+
+def key_named(key: object) -> str:
+    """A key of the user's file for a message: quoted when it looks like a key, else not
+    shown at all, so that a file that is no settings file (``rules: /etc/shadow``) does not
+    have a line of it echoed."""
+    if isinstance(key, str) and _KEY_SHAPE.fullmatch(key):
+        return repr(key)
+    return "that is no option name (not shown)"
 
 
 #: Control characters (C0, DEL, C1) -> their escapes, for :func:`shown`.

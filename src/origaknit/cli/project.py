@@ -15,13 +15,15 @@ the file (``rules``) are relative to its folder too.
 
 from __future__ import annotations
 
+import os
+import stat
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from ..errors import OrigaknitError, UsageError, clipped, quoted
+from ..errors import OrigaknitError, UsageError, clipped, key_named
 from ..io.yaml_files import file_version, read_mapping
 from ..options import BY_NAME, OPTIONS, CompileOptions, convert, from_names, problem
 
@@ -50,7 +52,7 @@ def _check_options(raw: Any, where: str, context: str) -> dict[str, Any]:
     for key, value in raw.items():
         if key not in BY_NAME:
             raise OrigaknitError(
-                f"unknown key {quoted(key)} in {context}; known: {', '.join(BY_NAME)}",
+                f"unknown key {key_named(key)} in {context}; known: {', '.join(BY_NAME)}",
                 source=where)
         try:
             out[key] = convert(key, value)
@@ -82,6 +84,28 @@ def find_project(pattern: Path) -> Path | None:
         if path.is_file():
             return path
     return None
+
+
+def check_trusted(path: Path) -> None:
+    """Refuse a project file another user could have written: one owned by another user
+    (root aside), writable by every user, or in a folder where anyone may replace it. Its
+    settings pick files to read and write, so it is not applied silently."""
+    if not hasattr(os, "geteuid"):
+        return
+    try:
+        info, folder = path.stat(), path.parent.stat()
+    except OSError:
+        return  # reading it says why
+    why = None
+    if info.st_uid not in (os.geteuid(), 0):
+        why = f"it belongs to another user (uid {info.st_uid})"
+    elif info.st_mode & stat.S_IWOTH:
+        why = "every user may write it"
+    elif folder.st_mode & stat.S_IWOTH and not folder.st_mode & stat.S_ISVTX:
+        why = "every user may replace it (its folder is writable by all)"
+    if why:
+        raise OrigaknitError(f"project file not applied: {why}; check it and make it yours "
+                             "(chown, chmod o-w), or pass --no-project", source=str(path))
 
 
 def glob_match(pattern: str, path: str) -> bool:
@@ -166,6 +190,7 @@ def options_for(pattern: Path, cli: Mapping[str, Any], *,
     origins = {option.name: "default" for option in OPTIONS}
     project_path = find_project(pattern) if use_project else None
     if project_path is not None:
+        check_trusted(project_path)
         project = _project(project_path)
         layers = [(project.defaults, str(project.path))]
         try:

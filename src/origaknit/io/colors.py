@@ -15,7 +15,7 @@ from functools import cache, lru_cache
 from pathlib import Path
 from typing import Any
 
-from ..errors import UsageError, quoted
+from ..errors import UsageError, key_named, listed, quoted
 from ..pattern.model import ASSIGNMENTS
 from .yaml_files import file_version, read_mapping, read_shipped
 
@@ -198,9 +198,9 @@ def _build(name: str, entry: Any, *, where: str) -> Convention:
 
     if not isinstance(entry, dict):
         raise fail("a convention must be a mapping")
-    unknown = sorted(str(k) for k in entry if k not in _KEYS)
+    unknown = sorted(key_named(k) for k in entry if k not in _KEYS)
     if unknown:
-        raise fail(f"unknown key(s) {', '.join(unknown)}; a convention has "
+        raise fail(f"unknown key(s) {listed(unknown)}; a convention has "
                    f"{', '.join(sorted(_KEYS))}")
     base: Convention | None = None
     if entry.get("extends") is not None:

@@ -7,7 +7,7 @@ from functools import cache, lru_cache
 from pathlib import Path
 from typing import Any
 
-from ..errors import RulesError, clipped, quoted
+from ..errors import RulesError, clipped, key_named, quoted
 from ..io.yaml_files import file_version, read_mapping, read_shipped
 
 ORIENTATIONS = ("horizontal", "vertical", "slash", "backslash")
@@ -56,7 +56,7 @@ def _merge(base: dict[str, Any], override: dict[str, Any], schema: dict[str, Any
     merged = dict(base)
     for key, value in override.items():
         if key not in schema:
-            raise RulesError(f"{where}: unknown key {clipped(path + repr(key))}; known: "
+            raise RulesError(f"{where}: unknown key {clipped(path + key_named(key))}; known: "
                              f"{', '.join(schema)}")
         sub = schema[key]
         if isinstance(sub, dict):

@@ -362,3 +362,36 @@ def test_a_device_or_a_fifo_is_refused_at_once(folder, where, kind):
     result = run("compile", *args[where], "-g", "3.2x4.1", "-q")
     assert result.exit_code in (1, 2)
     assert "a device, a pipe or a socket" in result.output
+
+
+# --- 8, 10, 13: every parameter bounded, with one line ---------------------------------------
+
+@pytest.mark.parametrize("args, words", [
+    (["generate", "miura-ori", "--cells-x", "10000"], "from 2 to 100"),
+    (["generate", "miura-ori", "--cells-x", "1000000"], "from 2 to 100"),
+    (["generate", "miura-ori", "--cells-x", "100", "--cells-y", "100"], "at most 6,400"),
+    (["generate", "miura-ori", "--cell-width", "1e300"], "at most 10000"),
+    (["swatch", "--tension", "abc"], "--tension must be the Stitch Dial"),
+    (["swatch", "--crease-tension", "11"], "--crease-tension must be the Stitch Dial"),
+    (["compile", "p.svg", "-g", "3.2x4.1", "--timeout", "2147484"], "0 to 604,800"),
+    (["compile", "p.svg", "-g", "3.2x4.1", "--width-mm", "1e200"], "at most 10000 mm"),
+    (["info", "p.svg", "--width-mm", "1e200"], "at most 10000 mm"),
+    (["lint", "p.svg", "--scale", "1e200"], "at most 1e+06"),
+])
+def test_a_parameter_out_of_bounds_is_one_usage_line(folder, args, words):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        result = run(*args)
+    assert result.exit_code == 2
+    (line,) = [ln for ln in result.output.splitlines() if ln]
+    assert line.startswith("origaknit: error:") and words in line
+
+
+def test_a_stem_too_long_for_its_outputs_is_said_so(tmp_path):
+    source = tmp_path / ("n" * 251 + ".svg")
+    shutil.copy(BASE, source)
+    result = run("compile", source, "-g", "3.2x4.1", "-q", "-o", tmp_path / "out")
+    assert result.exit_code == 1 and "internal error" not in result.output
+    assert "at most 244 bytes before its suffix" in result.output

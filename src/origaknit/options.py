@@ -51,6 +51,23 @@ def _positive(value: Any) -> float | None:
     return float(value)
 
 
+#: Largest --width-mm (10 m) and --scale (a million): past them no sheet fits any bed, and
+#: the geometry would overflow before the chart's size is checked.
+MAX_WIDTH_MM, MAX_SCALE = 10_000.0, 1e6
+
+
+def _bounded(most: float, unit: str) -> Callable[[Any], float | None]:
+    """A positive number up to ``most``."""
+
+    def convert(value: Any) -> float | None:
+        number = _positive(value)
+        if number is not None and number > most:
+            raise ValueError(f"must be a number above zero and at most {most:g}{unit}")
+        return number
+
+    return convert
+
+
 def _stitches(value: Any) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or value != int(value) \
             or not 1 <= value <= 200:
@@ -159,8 +176,8 @@ class Option:
 
 OPTIONS: tuple[Option, ...] = (
     Option("gauge", "gauge", _gauge),
-    Option("width-mm", "width_mm", _positive),
-    Option("scale", "scale", _positive),
+    Option("width-mm", "width_mm", _bounded(MAX_WIDTH_MM, " mm")),
+    Option("scale", "scale", _bounded(MAX_SCALE, "")),
     Option("rules", "rules", _rules, path="always"),
     Option("format", "formats", _formats),
     Option("fusible", "fusible", _flag),

@@ -250,6 +250,8 @@ class Progress:
 
 #: The time limit per pattern of a batch when --timeout is not given (seconds).
 BATCH_TIMEOUT = 120.0
+#: Longest --timeout (a week): the operating system's waits take no longer.
+MAX_TIMEOUT = 604_800
 
 
 def timeout_option(command: Callable[..., Any]) -> Callable[..., Any]:
@@ -270,8 +272,9 @@ def time_limit(seconds: float | None, patterns: int) -> float | None:
 
     if seconds is None:
         return BATCH_TIMEOUT if patterns > 1 else None
-    if not math.isfinite(seconds) or seconds < 0:
-        fail(usage("--timeout must be a number of seconds, 0 or more (0: no limit)"))
+    if not math.isfinite(seconds) or not 0 <= seconds <= MAX_TIMEOUT:
+        fail(usage(f"--timeout must be a number of seconds, 0 to {MAX_TIMEOUT:,} "
+                   "(0: no limit)"))
     return seconds or None
 
 

@@ -9,7 +9,7 @@ from typing import Any
 import click
 
 from ..options import DEFAULT_CONVENTION, DEFAULT_MACHINE
-from .app import CONTEXT, compile_options, error, fail, main
+from .app import CONTEXT, compile_options, error, fail, main, usage
 
 
 @main.command("diff", context_settings=CONTEXT,
@@ -57,6 +57,17 @@ def _pattern_options(command: Callable[..., Any]) -> Callable[..., Any]:
     return command
 
 
+def _check_sizes(width_mm: float | None, scale: float | None) -> None:
+    """Refuse --width-mm and --scale outside the bounds compile holds them to."""
+    from ..options import convert, problem
+
+    for name, value in (("width-mm", width_mm), ("scale", scale)):
+        try:
+            convert(name, value)
+        except ValueError as exc:
+            fail(usage(problem(f"--{name}", exc, value)))
+
+
 @main.command("info", context_settings=CONTEXT,
               short_help="Show what was read from a pattern file.")
 @_pattern_options
@@ -69,6 +80,7 @@ def info_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
     from ..errors import OrigaknitError
     from ..tools.info import describe, format_info
 
+    _check_sizes(width_mm, scale)
     failed = 0
     results = []
     for pattern in patterns:
@@ -103,6 +115,7 @@ def lint_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
     from ..errors import OrigaknitError
     from ..tools.lint import lint_file
 
+    _check_sizes(width_mm, scale)
     errors = 0
     report = []
     for pattern in patterns:

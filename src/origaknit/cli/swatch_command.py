@@ -7,7 +7,7 @@ import sys
 import click
 
 from ..options import DEFAULT_MACHINE
-from .app import CONTEXT, fail, main
+from .app import CONTEXT, fail, main, usage
 
 
 @main.command("swatch", context_settings=CONTEXT,
@@ -45,8 +45,14 @@ def swatch_command(output_dir: str, machine: str, tension: str | None,
     from pathlib import Path
 
     from ..errors import OrigaknitError
+    from ..options import convert, problem
     from ..tools.swatch import gauge_swatches, measuring_text, sample_patterns
 
+    for label, dial in (("--tension", tension), ("--crease-tension", crease_tension)):
+        try:
+            convert("tension", dial)
+        except ValueError as exc:
+            fail(usage(problem(label, exc, dial)))
     try:
         if samples and gauge is None:
             fail(OrigaknitError("--samples needs --gauge SxR: knit and measure the swatch "

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
-from ..errors import OrigaknitError
+from ..errors import OrigaknitError, clipped
 from ..io.atomic import replace_all, write_bytes
 from ..knit.chart import Chart
 from ..options import CompileOptions
@@ -175,12 +176,30 @@ def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
         notes.extend(n for n in job.notes if n not in notes)
     kept = tuple(f for f in chosen if f in rendered)
     targets = output_paths(stem, out, kept)
+    _check_name_lengths(out, stem, targets.values())
     for target in targets.values():
         if target.is_dir():
             raise OrigaknitError("is a folder, not a file: nothing was written",
                                  source=str(target))
     replace_all({targets[f]: rendered[f] for f in kept}, out)
     return [targets[f] for f in kept]
+
+
+def _check_name_lengths(out: Path, stem: str, targets: Iterable[Path]) -> None:
+    """Refuse outputs whose names the file system cannot hold (a 250-byte stem leaves no room
+    for ``.chart.json``), naming the longest stem that fits, before anything is written."""
+    try:
+        most = os.pathconf(out, "PC_NAME_MAX")
+    except (OSError, ValueError, AttributeError):
+        most = 255
+    longest = max(targets, key=lambda t: len(os.fsencode(t.name)), default=None)
+    if longest is None or len(os.fsencode(longest.name)) <= most:
+        return
+    room = most - (len(os.fsencode(longest.name)) - len(os.fsencode(stem)))
+    raise OrigaknitError(f"the output name {clipped(longest.name, 60)} is "
+                         f"{len(os.fsencode(longest.name))} bytes, more than the {most} a file "
+                         f"name may have here: rename the pattern to a name of at most {room} "
+                         "bytes before its suffix")
 
 
 __all__ = ["RENDERERS", "output_paths", "parse_formats", "write_bytes", "write_outputs"]

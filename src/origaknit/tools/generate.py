@@ -123,17 +123,36 @@ def _convert(kind: str, param: KindParameter, value: object) -> object:
 
 # --- parameter checks: one-line messages that name the parameter -------------------------
 
+#: Most cells, units, sides or tetrahedra along one direction: far past what a 200-needle
+#: bed can knit as creases, and the pattern is built at once.
+MAX_COUNT = 100
+#: Most cells of one pattern (across x along): about 2 s to build at the most.
+MAX_CELLS = 6400
+#: Longest length in mm (10 m): no sheet a knitting machine makes is longer.
+MAX_LENGTH_MM = 10_000.0
+
+
 def _count(kind: str, name: str, value: object, minimum: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
-        raise UsageError(f"{kind}: {name} must be a whole number of at least {minimum}, "
-                         f"got {value!r}")
+    if (isinstance(value, bool) or not isinstance(value, (int, np.integer))
+            or not minimum <= value <= MAX_COUNT):
+        raise UsageError(f"{kind}: {name} must be a whole number from {minimum} to "
+                         f"{MAX_COUNT}, got {value!r}")
     return int(value)
+
+
+def _cells(kind: str, names: tuple[str, str], across: int, along: int) -> None:
+    """Refuse a pattern of more than :data:`MAX_CELLS` cells, naming both counts."""
+    if across * along > MAX_CELLS:
+        raise UsageError(f"{kind}: {names[0]} x {names[1]} is {across} x {along} = "
+                         f"{across * along:,} cells; origaknit generates at most "
+                         f"{MAX_CELLS:,}")
 
 
 def _length(kind: str, name: str, value: object) -> float:
     if (isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer))
-            or not math.isfinite(value) or value <= 0):
-        raise UsageError(f"{kind}: {name} must be a positive length in mm, got {value!r}")
+            or not math.isfinite(value) or not 0 < value <= MAX_LENGTH_MM):
+        raise UsageError(f"{kind}: {name} must be a positive length in mm, at most "
+                         f"{MAX_LENGTH_MM:g}, got {value!r}")
     return float(value)
 
 
@@ -226,6 +245,7 @@ def miura_ori(cells_x: int = 4, cells_y: int = 4, angle: float = 70.0,
     kind = "miura-ori"
     cx = _count(kind, "cells_x", cells_x, 2)
     cy = _count(kind, "cells_y", cells_y, 2)
+    _cells(kind, ("cells_x", "cells_y"), cx, cy)
     phi = _angle(kind, "angle", angle, 45.0, 89.0)
     w = _length(kind, "cell_width", cell_width)
     h = _length(kind, "cell_height", cell_height)
@@ -278,6 +298,7 @@ def yoshimura(units: int = 6, rows: int = 3, unit_width: float = 30.0,
     kind = "yoshimura"
     n = _count(kind, "units", units, 3)
     r = _count(kind, "rows", rows, 1)
+    _cells(kind, ("units", "rows"), n, r)
     w = _length(kind, "unit_width", unit_width)
     h = _length(kind, "row_height", row_height)
     width, height = n * w, r * h
@@ -340,6 +361,7 @@ def kresling(sides: int = 6, storeys: int = 3, twist: float = 30.0,
     kind = "kresling"
     n = _count(kind, "sides", sides, 3)
     s = _count(kind, "storeys", storeys, 1)
+    _cells(kind, ("sides", "storeys"), n, s)
     theta = _angle(kind, "twist", twist, 0.0, 360.0 / n, open_interval=True)
     h = _length(kind, "storey_height", storey_height)
     a = _length(kind, "side_length", side_length)

@@ -162,6 +162,11 @@ def render_instructions(plan: Plan, *, swatch: bool = False) -> str:
     return "\n".join(_Writer(plan, swatch).lines()) + "\n"
 
 
+def _within(cell: int, count: int) -> int:
+    """A 1-based cell number held to 1..count."""
+    return max(1, min(cell, count))
+
+
 class _Writer:
     def __init__(self, plan: Plan, swatch: bool = False) -> None:
         self.plan = plan
@@ -891,8 +896,9 @@ class _Writer:
         (s1, r1), (s2, r2) = join.start, join.end
         if text.startswith("from "):  # a slanted edge
             lo, hi = sorted(((s1, r1), (s2, r2)), key=lambda p: (p[1], p[0]))
-            a = (min(int(lo[0]) + 1, chart.width), min(int(lo[1]) + 1, chart.height))
-            b = (min(int(hi[0]) + 1, chart.width), min(int(hi[1]) + 1, chart.height))
+            # a join drawn past the sheet is named by the cells where it meets the sheet
+            a = (_within(int(lo[0]) + 1, chart.width), _within(int(lo[1]) + 1, chart.height))
+            b = (_within(int(hi[0]) + 1, chart.width), _within(int(hi[1]) + 1, chart.height))
             needle_a, needle_b = self.plan.needle(a[0] - 1), self.plan.needle(b[0] - 1)
             return (f"the slanted edge from stitch {a[0]} in row {a[1]} ({needle_a}) up to "
                     f"stitch {b[0]} in row {b[1]} ({needle_b})")

@@ -277,7 +277,8 @@ def describe_join(join: Join, width: int, height: int) -> str:
         a, b = sorted((s1, s2))
         return f"the {edge}, stitches {_first(a)}-{_last(b)}"
     def cell(s: float, r: float) -> str:
-        return f"stitch {min(_first(s), width)}, row {min(_first(r), height)}"
+        return (f"stitch {max(1, min(_first(s), width))}, "
+                f"row {max(1, min(_first(r), height))}")
 
     return f"from {cell(s1, r1)} to {cell(s2, r2)} (a slanted edge)"
 

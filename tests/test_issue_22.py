@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import os
 import shutil
+from pathlib import Path
 
 import pytest
 from click.testing import CliRunner
@@ -120,19 +121,22 @@ def test_another_user_s_journal_is_refused(folder, monkeypatch):
 # --- 4. recovery keeps a file the user edited since ---------------------------------------
 
 def _killed_during_renames(folder, files, when):
-    """Run a replacement in a forked child that dies at its ``when``-th rename."""
+    """Run a replacement in a forked child that dies right after the ``when``-th rename or
+    removal of one of its targets."""
     pid = os.fork()
     if pid == 0:  # pragma: no cover - the child
-        real = os.replace
+        real_replace, real_unlink = os.replace, os.unlink
         calls = []
 
-        def replace(src, dst):
-            calls.append(dst)
-            if len(calls) == when:
-                os._exit(9)
-            return real(src, dst)
+        def counted(done, path):
+            if Path(path) in files:
+                calls.append(path)
+                if len(calls) == when:
+                    os._exit(9)
+            return done
 
-        atomic.os.replace = replace
+        atomic.os.replace = lambda src, dst: counted(real_replace(src, dst), dst)
+        os.unlink = lambda path, **kw: counted(real_unlink(path, **kw), path)
         try:
             atomic.replace_all(files, folder)
         finally:
@@ -149,8 +153,9 @@ def test_recovery_keeps_an_output_the_user_edited_since_and_says_so(tmp_path):
     assert a.read_text() == "new a" and b.read_text() == "new b"
     b.write_text("edited by the user")
     notes: list[str] = []
-    assert atomic.recover(tmp_path, notes) == ["x.chart.json"]
+    assert atomic.recover(tmp_path, notes) == ["x.chart.json", "x.k"]
     assert a.read_text() == "old a" and b.read_text() == "edited by the user"
+    assert not (tmp_path / "x.k").exists()
     assert len(notes) == 1 and "x.chart.txt" in notes[0] and "kept as it is" in notes[0]
     assert not list(tmp_path.glob(".origaknit-*"))
 
@@ -395,3 +400,45 @@ def test_a_stem_too_long_for_its_outputs_is_said_so(tmp_path):
     result = run("compile", source, "-g", "3.2x4.1", "-q", "-o", tmp_path / "out")
     assert result.exit_code == 1 and "internal error" not in result.output
     assert "at most 244 bytes before its suffix" in result.output
+
+
+# --- 11, 12: a join drawn past the sheet; outputs an asked-for format leaves stale ---------
+
+def test_a_join_running_off_the_sheet_is_named_by_cells_on_it():
+    import dataclasses
+
+    import origaknit
+    from origaknit.emit.instructions import render_instructions
+    from origaknit.knit.chart import Join
+    from origaknit.machine.plan import build_plan
+    from origaknit.machine.profile import load_machine
+
+    chart = origaknit.compile(BASE, "3.2x4.1")
+    off = dataclasses.replace(chart, joins=(Join("line 9", (-300.0, -5.0), (10.0, 50.0)),))
+    text = render_instructions(build_plan(off, load_machine("sk840")))
+    assert "slanted edge from stitch 1 in row 1" in text
+
+
+def test_a_format_that_cannot_be_made_leaves_no_earlier_file_beside_the_new_chart(tmp_path):
+    out = tmp_path / "out"
+    for name, source in (("a", BASE), ("b", PATTERNS / "vertical-valley.svg")):
+        (tmp_path / name).mkdir()
+        shutil.copy(source, tmp_path / name / "x.svg")
+    run("compile", tmp_path / "a" / "x.svg", "-g", "3.2x4.1", "-f", "json,needles,ec1", "-o",
+        out, "-q")
+    assert {p.name for p in out.iterdir()} == {"x.chart.json", "x.needles.png", "x.ec1.svg"}
+    result = run("compile", tmp_path / "b" / "x.svg", "-g", "3.2x4.1", "-f", "json,needles,ec1",
+                 "-o", out, "-q")
+    assert result.exit_code == 1 and "needles not written" in result.output
+    assert {p.name for p in out.iterdir()} == {"x.chart.json"}
+
+
+def test_a_removal_interrupted_by_a_kill_is_undone(tmp_path):
+    chart, stale = tmp_path / "x.chart.json", tmp_path / "x.needles.png"
+    chart.write_text("old")
+    stale.write_text("old picture")
+    _killed_during_renames(tmp_path, {chart: b"new", stale: None}, 2)
+    notes: list[str] = []
+    atomic.recover(tmp_path, notes)
+    assert chart.read_text() == "old" and stale.read_text() == "old picture" and not notes
+    assert not list(tmp_path.glob(".origaknit-*"))

@@ -181,7 +181,11 @@ def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
         if target.is_dir():
             raise OrigaknitError("is a folder, not a file: nothing was written",
                                  source=str(target))
-    replace_all({targets[f]: rendered[f] for f in kept}, out)
+    # an asked-for format this chart cannot make leaves no earlier run's file beside it
+    stale = [path for f, path in output_paths(stem, out, chosen).items() if f not in rendered]
+    files: dict[Path, bytes | None] = {targets[f]: rendered[f] for f in kept}
+    files.update({path: None for path in stale if path.is_file()})
+    replace_all(files, out)
     return [targets[f] for f in kept]
 
 

@@ -38,7 +38,7 @@ import signal
 import stat
 import sys
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 
 from ..errors import OrigaknitError, bounded, quoted, read_limited, shown
@@ -184,7 +184,8 @@ class Refused(Exception):
     """A journal recovery does not act on; the message says why."""
 
 
-def _journal_entries(folder: Path, name: str) -> list[tuple[str, str, str | None, Stamp]]:
+def _journal_entries(folder: Path,
+                     name: str) -> list[tuple[str, str | None, str | None, Stamp]]:
     """The checked entries of the journal ``name`` in ``folder``: (target, temp, backup,
     stamp of the new file). A journal is untrusted input (a folder may come from anywhere):
     it must be this user's regular file, named by its own token, and name only this tool's
@@ -220,7 +221,8 @@ def _journal_entries(folder: Path, name: str) -> list[tuple[str, str, str | None
             raise Refused("cannot be parsed as an origaknit journal") from None
         if not own_name(target):
             raise Refused(f"names {quoted(target)}, not a file origaknit writes here")
-        if temp != _new_name(token, index, "tmp") or backup not in (
+        removal = temp is None and backup is not None  # an output removed as stale
+        if (temp != _new_name(token, index, "tmp") and not removal) or backup not in (
                 None, _new_name(token, index, "bak")):
             raise Refused("names temporary files that are not its own")
         if os.path.isdir(folder / target) and not os.path.islink(folder / target):
@@ -229,12 +231,18 @@ def _journal_entries(folder: Path, name: str) -> list[tuple[str, str, str | None
     return checked
 
 
-def _undo(folder: Path, entries: list[tuple[str, str, str | None, Stamp]],
+def _undo(folder: Path, entries: list[tuple[str, str | None, str | None, Stamp]],
           notes: list[str]) -> list[str]:
     """Put back what the journal's replacement changed; a target changed since (the user
     edited or replaced it) is kept as it is, with a note."""
     undone = []
     for target, temp, backup, stamp in entries:
+        if temp is None:  # a removal: put the file back unless one is there again
+            if backup is not None and not os.path.lexists(folder / target) \
+                    and os.path.lexists(folder / backup):
+                os.replace(folder / backup, folder / target)
+                undone.append(target)
+            continue
         if os.path.lexists(folder / temp):
             continue  # never renamed: the target is still its earlier version
         try:
@@ -296,9 +304,10 @@ def recover(folder: Path, notes: list[str] | None = None) -> list[str]:
     return undone
 
 
-def replace_all(files: dict[Path, bytes], folder: Path) -> None:
+def replace_all(files: Mapping[Path, bytes | None], folder: Path) -> None:
     """Put every file in place or none (see the module docstring); all targets lie in
-    ``folder``."""
+    ``folder``. A target whose bytes are None is removed, in the same replacement (the
+    stale output of a format this run could not make)."""
     folder = Path(folder)
     try:
         with _locked(folder):
@@ -327,24 +336,34 @@ def update_bytes(path: str | Path, change: Callable[[bytes | None], bytes],
                              source=str(target)) from None
 
 
-def _replace(files: dict[Path, bytes], folder: Path) -> None:
+def _replace(files: Mapping[Path, bytes | None], folder: Path) -> None:
     """:func:`replace_all` with the folder's lock held and its leftovers cleared."""
     token = secrets.token_hex(4)
     temps: dict[Path, Path] = {}
     backups: dict[Path, Path] = {}
+    removed: list[Path] = []
     journal = folder / f"{PREFIX}{token}{_JOURNAL}"
     try:
         entries: list[dict[str, object]] = []
         for index, (target, data) in enumerate(files.items()):
-            temps[target], stamp = _write_temp(folder, token, index, data)
             backup = folder / _new_name(token, index, "bak") if target.exists() else None
+            if data is None:  # to be removed: an entry with no temporary file
+                if backup is None or not target.is_file():
+                    continue
+                removed.append(target)
+                temp_name, stamp = None, _stamp(os.lstat(target))
+            else:
+                temps[target], stamp = _write_temp(folder, token, index, data)
+                temp_name = temps[target].name
             if backup is not None:
                 backups[target] = backup
-            entries.append({"target": target.name, "temp": temps[target].name,
+            entries.append({"target": target.name, "temp": temp_name,
                             "backup": backup.name if backup else None, "stamp": list(stamp)})
+        if not entries:
+            return
         _write_journal(journal, token, entries)
         with signals_held():
-            _commit(folder, temps, backups, journal)
+            _commit(folder, temps, backups, removed, journal)
     finally:
         for path in (*temps.values(), *backups.values(), journal):
             with contextlib.suppress(OSError):
@@ -362,14 +381,18 @@ def _write_journal(journal: Path, token: str, entries: list[dict[str, object]]) 
 
 
 def _commit(folder: Path, temps: dict[Path, Path], backups: dict[Path, Path],
-            journal: Path) -> None:
-    """Backups, renames, fsync, journal deleted: all or, on any failure, none."""
+            removed: list[Path], journal: Path) -> None:
+    """Backups, renames and removals, fsync, journal deleted: all or, on any failure,
+    none."""
     done: list[Path] = []
     try:
         for target, backup in backups.items():
             _backup(target, backup)
         for target, temp in temps.items():
             os.replace(temp, target)
+            done.append(target)
+        for target in removed:
+            target.unlink()
             done.append(target)
         _fsync_folder(folder)
         journal.unlink()  # the commit: from here on the new files stay

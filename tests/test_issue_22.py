@@ -442,3 +442,51 @@ def test_a_removal_interrupted_by_a_kill_is_undone(tmp_path):
     atomic.recover(tmp_path, notes)
     assert chart.read_text() == "old" and stale.read_text() == "old picture" and not notes
     assert not list(tmp_path.glob(".origaknit-*"))
+
+
+# --- 6. workers end when their parent is killed --------------------------------------------
+
+ORPHANING = """
+import os, signal, sys
+from origaknit.cli.pool import run_pool
+
+class Wait:
+    def __call__(self, job):
+        with open(os.path.join(sys.argv[1], str(os.getpid())), "w"):
+            pass
+        signal.pause()
+    def failed(self, job, reason):
+        return reason
+    def prepare(self, jobs):
+        pass
+
+list(run_pool([1, 2], Wait(), workers=2, timeout=None))
+"""
+
+
+def _gone(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            return stat.read().rsplit(")", 1)[1].split()[0] in ("Z", "X")
+    except FileNotFoundError:
+        return True
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="needs /proc")
+def test_workers_of_a_killed_batch_stop(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    parent = subprocess.Popen([sys.executable, "-c", ORPHANING, str(tmp_path)])
+    deadline = time.monotonic() + 30
+    while len(list(tmp_path.iterdir())) < 2 and time.monotonic() < deadline:
+        os.sched_yield()  # waits on the workers' files, not on a clock
+    workers = [int(p.name) for p in tmp_path.iterdir()]
+    assert len(workers) == 2
+    parent.send_signal(signal.SIGKILL)
+    parent.wait()
+    while not all(_gone(pid) for pid in workers) and time.monotonic() < deadline:
+        os.sched_yield()
+    assert all(_gone(pid) for pid in workers)

@@ -4,7 +4,8 @@ it held: it is reported as failed, with the signal, and a new worker takes the n
 
 Workers ignore Ctrl-C (the terminal sends it to every process of the run): the parent
 decides, and stops them with SIGTERM, which a worker turns into an exception so that a
-write in progress completes or is undone (see :mod:`origaknit.io.atomic`).
+write in progress completes or is undone (see :mod:`origaknit.io.atomic`). A worker whose
+parent dies (SIGKILL leaves it no time to stop them) terminates itself the same way.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import gc
 import multiprocessing
 import os
 import signal
+import threading
 import time
 import traceback
 from collections.abc import Iterator
@@ -44,10 +46,26 @@ def _terminate(signum: int, frame: Any) -> None:
     raise Terminated
 
 
-def _serve(conn: Connection, work: Work) -> None:
-    """A worker's loop: jobs in, results out, until told to stop (None) or terminated."""
+#: Seconds between a worker's checks that its parent is still there.
+PARENT_CHECK = 0.25
+
+
+def _watch_parent(parent: int) -> None:
+    """Terminate this worker once its parent is gone (killed outright, it cannot stop its
+    workers): SIGTERM, so that a write in progress completes or is undone as when the
+    parent stops it. Runs in a thread of the worker."""
+    while os.getppid() == parent:
+        time.sleep(PARENT_CHECK)
+    os.kill(os.getpid(), signal.SIGTERM)
+
+
+def _serve(conn: Connection, work: Work, parent: int | None = None) -> None:
+    """A worker's loop: jobs in, results out, until told to stop (None), terminated, or its
+    parent ``parent`` is gone."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, _terminate)
+    if parent is not None:
+        threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
     try:
         while True:
             message = conn.recv()
@@ -93,7 +111,7 @@ class _Worker:
 
 def _start(context: Any, work: Work) -> _Worker:
     parent, child = context.Pipe()
-    process = context.Process(target=_serve, args=(child, work), daemon=True)
+    process = context.Process(target=_serve, args=(child, work, os.getpid()), daemon=True)
     # a forked worker shares the parent's memory until it writes to it; keeping the
     # parent's objects out of the worker's garbage collection keeps it from copying them all
     gc.freeze()

@@ -57,10 +57,12 @@ def _hsl(parts: list[str]) -> RGB:
     return (round(r * 255), round(g * 255), round(b * 255))
 
 
+@lru_cache(maxsize=4096)
 def parse_color(text: str) -> RGB | None:
     """Parse an SVG/CSS colour (hex, ``rgb()``/``rgba()``, ``hsl()``/``hsla()``, a CSS name).
 
     ``None`` for ``none``/``transparent``; ``ValueError`` for text that is not a colour.
+    Cached: a drawing repeats a few colours over thousands of elements.
     """
     value = text.strip()
     low = value.lower()

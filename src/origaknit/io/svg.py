@@ -234,8 +234,9 @@ def _walk(elem: Element, matrix: Affine, inherited: dict[str, str], ctx: _Contex
         return
     # the CSS transform property (a <style> rule or style="") overrides the attribute
     css_transform = style.pop("transform", None)
-    matrix = matrix @ parse_transform(
-        css_transform if css_transform is not None else elem.get("transform"))
+    transform = css_transform if css_transform is not None else elem.get("transform")
+    if transform:  # composed only where there is one: most elements carry none
+        matrix = matrix @ parse_transform(transform)
     if tag == "use":
         _walk_use(elem, matrix, style, ctx)
         return
@@ -319,7 +320,7 @@ def _unit_number(text: str | None) -> float | None:
 def _data_fold_angle(elem: Element) -> float | None:
     """Rabbit Ear writes ``data-foldAngle``; attribute names are case-sensitive, tools are not."""
     for key, value in elem.attrib.items():
-        if key.rsplit("}", 1)[-1].lower() == "data-foldangle":
+        if key[-14:].lower() == "data-foldangle" and (len(key) == 14 or key[-15] == "}"):
             try:
                 angle = float(value)
             except ValueError:
@@ -420,8 +421,7 @@ def _shape(elem: Element, tag: str, matrix: Affine, style: dict[str, str], ctx: 
     for points in strokes:
         if len(points) < 2:
             continue  # points="" or a lone moveto: nothing drawn
-        pts = np.array([[p.real, p.imag, 1.0] for p in points]).T
-        xy = (matrix @ pts)[:2].T
+        xy = _mapped(matrix, points)
         for k in range(len(xy) - 1):
             index += 1
             source = name if segment_count == 1 else f"{name} segment {index}"
@@ -436,6 +436,13 @@ def _shape(elem: Element, tag: str, matrix: Affine, style: dict[str, str], ctx: 
             ctx.decided[decided] += 1
             if convention.dashes is not None:
                 ctx.looks.append(look)
+
+
+def _mapped(matrix: Affine, points: list[complex]) -> list[tuple[float, float]]:
+    """``points`` through the affine ``matrix``, in plain floats: one small numpy product per
+    element cost more than the rest of reading it."""
+    (a, c, e), (b, d, f) = matrix[0].tolist(), matrix[1].tolist()
+    return [(a * p.real + c * p.imag + e, b * p.real + d * p.imag + f) for p in points]
 
 
 def _layer_assignment(elem: Element) -> str | None:

@@ -25,6 +25,16 @@ Cases (from the reliability issue):
 * ``yaml-deep``        a rules file nested 5,000 deep
 * ``cp-lines``         a 34 MB, 2-million-line ``.cp``
 * ``path-segments``    a path with 11 million segments
+* ``device-pattern``   a pattern that is a link to ``/dev/zero`` (and ``device-rules``,
+  ``device-diff``, ``device-manifest``: a ``--rules`` file, a ``diff`` argument and the
+  golden manifest that are)
+* ``fifo-pattern``     a pattern that is a FIFO no one writes to (and ``fifo-machine``)
+* ``big-cells``        ``generate miura-ori --cells-x 1000000`` (and ``big-tension``:
+  ``swatch --tension abc``; ``big-timeout``: ``--timeout 2147484``; ``big-width``:
+  ``--width-mm 1e200``)
+* ``largest-legal``    the largest chart a bed knits, 200 stitches x 10,000 rows, with every
+  format (``--largest-rows`` scales it down); held to ``--largest-budget`` seconds, not the
+  hostile budget: it is legal work, and its bound is documented in the README
 """
 
 from __future__ import annotations
@@ -50,6 +60,10 @@ BORDER = '<rect x="0" y="0" width="200" height="200" stroke="black" fill="none"/
 class Case:
     name: str
     build: Callable[[Path], list[str]]  # writes the input, returns the compile arguments
+    #: the command run; for any but compile, ``build`` returns all its arguments
+    command: str = "compile"
+    #: legal work with a documented bound of its own (the --largest-budget)
+    legal: bool = False
 
 
 def _svg(folder: Path, name: str, body: str) -> Path:
@@ -178,16 +192,111 @@ def path_segments(folder: Path) -> list[str]:
     return [str(_svg(folder, "path.svg", body))]
 
 
+def _zero(folder: Path, name: str) -> Path:
+    link = folder / name
+    link.symlink_to("/dev/zero")
+    return link
+
+
+def _fifo(folder: Path, name: str) -> Path:
+    path = folder / name
+    os.mkfifo(path)
+    return path
+
+
+def _line(folder: Path) -> Path:
+    return _svg(folder, "p.svg", '<line x1="0" y1="100" x2="200" y2="100" stroke="red"/>')
+
+
+def device_pattern(folder: Path) -> list[str]:
+    return [str(_zero(folder, "zero.svg"))]
+
+
+def device_rules(folder: Path) -> list[str]:
+    return [str(_line(folder)), "--rules", str(_zero(folder, "zero.yaml"))]
+
+
+def device_diff(folder: Path) -> list[str]:
+    zero = _zero(folder, "zero.chart.json")
+    return [str(zero), str(zero)]
+
+
+def device_manifest(folder: Path) -> list[str]:
+    golden = folder / "golden"
+    golden.mkdir()
+    _zero(golden, "origaknit-goldens.txt")
+    return [str(golden), str(_line(folder)), "-g", GAUGE, "--update", "--prune"]
+
+
+def fifo_pattern(folder: Path) -> list[str]:
+    return [str(_fifo(folder, "fifo.svg"))]
+
+
+def fifo_machine(folder: Path) -> list[str]:
+    return [str(_line(folder)), "--machine", str(_fifo(folder, "fifo.yaml"))]
+
+
+def big_cells(folder: Path) -> list[str]:
+    return ["miura-ori", "--cells-x", "1000000", "-o", str(folder / "m.svg")]
+
+
+def big_tension(folder: Path) -> list[str]:
+    return ["--tension", "abc", "-o", str(folder / "out")]
+
+
+def big_timeout(folder: Path) -> list[str]:
+    return [str(_line(folder)), "-g", GAUGE, "-o", str(folder / "out"), "--timeout", "2147484"]
+
+
+def big_width(folder: Path) -> list[str]:
+    return [str(_line(folder)), "--width-mm", "1e200"]
+
+
+#: Rows of the largest-legal case (10,000: the most a chart may have).
+LARGEST_ROWS = 10_000
+
+
+def largest_legal(folder: Path) -> list[str]:
+    """A 200-stitch sheet of LARGEST_ROWS rows at 3.2x4.1, with a crease every 50 rows and
+    diagonals, compiled to every format."""
+    width, height = 200 / 3.2 * 10 - 0.5, LARGEST_ROWS / 4.1 * 10 - 0.5
+    lines = []
+    for k in range(1, int(height // 12)):
+        y = k * 12.0
+        colour = "red" if k % 2 else "blue"
+        lines.append(f'<line x1="0" y1="{y:.1f}" x2="{width:.1f}" y2="{y:.1f}" '
+                     f'stroke="{colour}"/>')
+        if k % 4 == 0:
+            lines.append(f'<line x1="0" y1="{y:.1f}" x2="{width:.1f}" y2="{y - 12:.1f}" '
+                         'stroke="red"/>')
+    svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.1f}mm" '
+           f'height="{height:.1f}mm" viewBox="0 0 {width:.1f} {height:.1f}">'
+           f'<rect x="0" y="0" width="{width:.1f}" height="{height:.1f}" stroke="black" '
+           f'fill="none"/>{"".join(lines)}</svg>')
+    path = folder / "largest.svg"
+    path.write_text(svg, encoding="utf-8")
+    return [str(path), "-f", "json,txt,png,preview,instructions,plan,needles,knitout,report"]
+
+
 CASES = [Case(f.__name__.replace("_", "-"), f) for f in (
     style_no_brace, css_rules, css_same_tag, duplicates, dashes, glob_key, fold_frames,
-    attribute, yaml_bomb, machine_bomb, yaml_deep, cp_lines, path_segments)]
+    attribute, yaml_bomb, machine_bomb, yaml_deep, cp_lines, path_segments, device_pattern,
+    device_rules, fifo_pattern, fifo_machine, big_width)] + [
+    Case("device-diff", device_diff, "diff"), Case("device-manifest", device_manifest, "check"),
+    Case("big-cells", big_cells, "generate"), Case("big-tension", big_tension, "swatch"),
+    Case("big-timeout", big_timeout, "compile-as-given"),
+    Case("largest-legal", largest_legal, legal=True)]
 
 
 def run_case(case: Case, folder: Path, budget: float) -> tuple[bool, str]:
     folder.mkdir()
     args = case.build(folder)
-    cmd = [sys.executable, "-m", "origaknit", "compile", *args, "-g", GAUGE,
-           "-o", str(folder / "out"), "-q", "--timeout", str(int(budget * 4))]
+    if case.command == "compile":
+        cmd = [sys.executable, "-m", "origaknit", "compile", *args, "-g", GAUGE,
+               "-o", str(folder / "out"), "-q", "--timeout", str(int(budget * 4))]
+    else:
+        command = case.command.replace("-as-given", "")
+        cmd = [sys.executable, "-m", "origaknit", command, *args]
     log = folder / "output.txt"
     with log.open("wb") as sink:
         start = time.perf_counter()
@@ -248,11 +357,17 @@ def _children(pid: int) -> list[int]:
 
 
 def main() -> int:
+    global LARGEST_ROWS  # noqa: PLW0603 - the case builders take no options
     parser = argparse.ArgumentParser(description="hostile inputs: refused or done in time")
     parser.add_argument("--budget", type=float, default=5.0, help="seconds per case")
     parser.add_argument("--only", action="append", help="run only this case (repeatable)")
     parser.add_argument("--keep", type=Path, help="write the inputs here and keep them")
+    parser.add_argument("--largest-rows", type=int, default=LARGEST_ROWS,
+                        help="rows of the largest-legal case [default: %(default)s]")
+    parser.add_argument("--largest-budget", type=float, default=240.0,
+                        help="seconds the largest-legal case may take [default: %(default)s]")
     args = parser.parse_args()
+    LARGEST_ROWS = args.largest_rows
     cases = [c for c in CASES if not args.only or c.name in args.only]
     missed = 0
     with tempfile.TemporaryDirectory() as tmp:
@@ -261,10 +376,12 @@ def main() -> int:
         print(f"{len(cases)} cases, budget {args.budget:g} s each "
               f"({os.cpu_count()} CPUs; memory: the peak of the command and its workers)")
         for case in cases:
-            ok, line = run_case(case, base / case.name, args.budget)
+            budget = args.largest_budget if case.legal else args.budget
+            ok, line = run_case(case, base / case.name, budget)
             missed += not ok
             print(f"  {'PASS' if ok else 'MISS'} {case.name:15s} {line}", flush=True)
-    print(f"{len(cases) - missed} of {len(cases)} within {args.budget:g} s")
+    legal = " (largest-legal: --largest-budget)" if any(c.legal for c in cases) else ""
+    print(f"{len(cases) - missed} of {len(cases)} within {args.budget:g} s{legal}")
     return missed
 
 

@@ -372,8 +372,8 @@ def test_a_device_or_a_fifo_is_refused_at_once(folder, where, kind):
 # --- 8, 10, 13: every parameter bounded, with one line ---------------------------------------
 
 @pytest.mark.parametrize("args, words", [
-    (["generate", "miura-ori", "--cells-x", "10000"], "from 2 to 100"),
-    (["generate", "miura-ori", "--cells-x", "1000000"], "from 2 to 100"),
+    (["generate", "miura-ori", "--cells-x", "10000"], "at least 2 and at most 100"),
+    (["generate", "miura-ori", "--cells-x", "1000000"], "at least 2 and at most 100"),
     (["generate", "miura-ori", "--cells-x", "100", "--cells-y", "100"], "at most 6,400"),
     (["generate", "miura-ori", "--cell-width", "1e300"], "at most 10000"),
     (["swatch", "--tension", "abc"], "--tension must be the Stitch Dial"),

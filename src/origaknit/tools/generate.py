@@ -135,8 +135,8 @@ MAX_LENGTH_MM = 10_000.0
 def _count(kind: str, name: str, value: object, minimum: int) -> int:
     if (isinstance(value, bool) or not isinstance(value, (int, np.integer))
             or not minimum <= value <= MAX_COUNT):
-        raise UsageError(f"{kind}: {name} must be a whole number from {minimum} to "
-                         f"{MAX_COUNT}, got {value!r}")
+        raise UsageError(f"{kind}: {name} must be a whole number of at least {minimum} and "
+                         f"at most {MAX_COUNT}, got {value!r}")
     return int(value)
 
 

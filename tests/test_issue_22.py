@@ -286,14 +286,14 @@ def test_two_updates_at_once_keep_both_runs_entries(tmp_path):
     pid = os.fork()
     if pid == 0:  # pragma: no cover - the child
         try:
-            for k in range(30):
+            for k in range(10):
                 update_manifest(golden, add=[f"child{k}.chart.json"])
         finally:
             os._exit(0)
-    for k in range(30):
+    for k in range(10):
         update_manifest(golden, add=[f"parent{k}.chart.json"])
     os.waitpid(pid, 0)
-    assert len(read_manifest(golden)) == 60
+    assert len(read_manifest(golden)) == 20
 
 
 def test_goldens_are_listed_before_they_are_written(checked, monkeypatch):

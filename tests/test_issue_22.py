@@ -83,6 +83,17 @@ def test_a_journal_naming_a_file_it_did_not_write_leaves_it_with_a_note(folder):
     assert "kept as it is" in lines_of(result.output, "warning")[0]
 
 
+def test_a_backup_that_is_a_link_is_never_put_in_place(folder):
+    work, precious = folder
+    (work / "p.chart.json").write_text("{}")
+    stamp = atomic._stamp(os.lstat(work / "p.chart.json"))  # noqa: SLF001 - the test's own
+    (work / ".origaknit-0badc0de-0.bak").symlink_to(precious)
+    plant(work, [{"target": "p.chart.json", "temp": ".origaknit-0badc0de-0.tmp",
+                  "backup": ".origaknit-0badc0de-0.bak", "stamp": list(stamp)}])
+    atomic.recover(work, [])
+    assert not (work / "p.chart.json").is_symlink() and precious.read_text() == "mine"
+
+
 def test_a_journal_naming_a_folder_or_torn_with_backups_never_blocks(folder):
     work, _ = folder
     (work / "sub.json").mkdir()

@@ -239,22 +239,19 @@ def _undo(folder: Path, entries: list[tuple[str, str | None, str | None, Stamp]]
     for target, temp, backup, stamp in entries:
         if temp is None:  # a removal: put the file back unless one is there again
             if backup is not None and not os.path.lexists(folder / target) \
-                    and os.path.lexists(folder / backup):
+                    and _stamp_of(folder / backup) == stamp:  # the removed file itself
                 os.replace(folder / backup, folder / target)
                 undone.append(target)
             continue
         if os.path.lexists(folder / temp):
             continue  # never renamed: the target is still its earlier version
-        try:
-            now = _stamp(os.lstat(folder / target))
-        except OSError:
-            now = None
+        now = _stamp_of(folder / target)
         if now != stamp:
             if now is not None:
                 notes.append(f"{shown(str(folder / target))}: not the file an interrupted run "
                              "wrote there (edited or replaced since), so kept as it is")
             continue
-        if backup is not None and os.path.lexists(folder / backup):
+        if backup is not None and _regular(folder / backup):
             os.replace(folder / backup, folder / target)
         elif backup is None:
             (folder / target).unlink()
@@ -262,6 +259,21 @@ def _undo(folder: Path, entries: list[tuple[str, str | None, str | None, Stamp]]
             continue
         undone.append(target)
     return undone
+
+
+def _stamp_of(path: Path) -> Stamp | None:
+    try:
+        return _stamp(os.lstat(path))
+    except OSError:
+        return None
+
+
+def _regular(path: Path) -> bool:
+    """Whether ``path`` is a regular file (a backup is one: never a link put in its place)."""
+    try:
+        return stat.S_ISREG(os.lstat(path).st_mode)
+    except OSError:
+        return False
 
 
 def recover(folder: Path, notes: list[str] | None = None) -> list[str]:

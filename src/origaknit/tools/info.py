@@ -69,9 +69,11 @@ def describe(path: str | Path, *, convention: str = DEFAULT_CONVENTION, gauge: s
 
 def _format(path: Path) -> str:
     if path.suffix.lower() == ".cp":
-        with path.open("rb") as handle:
-            if handle.read(256).lstrip().startswith(b"{"):
-                return "Crease Pattern Editor .cp (FOLD JSON)"
+        from ..errors import read_limited
+        from ..io.limits import MAX_FILE_BYTES
+
+        if read_limited(path, MAX_FILE_BYTES).lstrip().startswith(b"{"):
+            return "Crease Pattern Editor .cp (FOLD JSON)"
     from ..io import PATTERN_FORMATS
 
     found = PATTERN_FORMATS.get(path.suffix.lower())

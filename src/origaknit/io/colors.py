@@ -15,7 +15,7 @@ from functools import cache, lru_cache
 from pathlib import Path
 from typing import Any
 
-from ..errors import UsageError, quoted
+from ..errors import UsageError, key_named, listed, quoted
 from ..pattern.model import ASSIGNMENTS
 from .yaml_files import file_version, read_mapping, read_shipped
 
@@ -57,10 +57,12 @@ def _hsl(parts: list[str]) -> RGB:
     return (round(r * 255), round(g * 255), round(b * 255))
 
 
+@lru_cache(maxsize=4096)
 def parse_color(text: str) -> RGB | None:
     """Parse an SVG/CSS colour (hex, ``rgb()``/``rgba()``, ``hsl()``/``hsla()``, a CSS name).
 
     ``None`` for ``none``/``transparent``; ``ValueError`` for text that is not a colour.
+    Cached: a drawing repeats a few colours over thousands of elements.
     """
     value = text.strip()
     low = value.lower()
@@ -198,9 +200,9 @@ def _build(name: str, entry: Any, *, where: str) -> Convention:
 
     if not isinstance(entry, dict):
         raise fail("a convention must be a mapping")
-    unknown = sorted(str(k) for k in entry if k not in _KEYS)
+    unknown = sorted(key_named(k) for k in entry if k not in _KEYS)
     if unknown:
-        raise fail(f"unknown key(s) {', '.join(unknown)}; a convention has "
+        raise fail(f"unknown key(s) {listed(unknown)}; a convention has "
                    f"{', '.join(sorted(_KEYS))}")
     base: Convention | None = None
     if entry.get("extends") is not None:

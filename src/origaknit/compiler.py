@@ -60,9 +60,12 @@ def _compile(source: str | os.PathLike[str] | CreasePattern, options: CompileOpt
 
         chart = choose(drawing, options).chart
         clock.lap("orient")
-        return chart  # type: ignore[return-value]
+        return kept_or_warned(chart, drawing, options)  # type: ignore[arg-type]
     orientation = Orientation(int(options.orient or 0) // 90, options.flip)
-    return compile_drawing(drawing, options, orientation, clock=clock)
+    chart = compile_drawing(drawing, options, orientation, clock=clock)
+    chart = kept_or_warned(chart, drawing, options)
+    clock.lap("fidelity")
+    return chart
 
 
 @dataclass(frozen=True)
@@ -111,12 +114,7 @@ def compile_drawing(drawing: Drawing, options: CompileOptions, orientation: Orie
     gauge = options.require_gauge()
     table = rules_for(options)
     name, label = drawing.name, drawing.label
-    pattern = drawing.pattern
-    if options.mirror:
-        pattern = pattern.reflected(turn_over=False)
-    if orientation.turned_over:
-        pattern = pattern.reflected(turn_over=True)
-    pattern, report = clean(pattern)
+    pattern, report = _cleaned(drawing, options, orientation)
     clock.lap("cleanup")
     try:
         pattern, sheet = sized(pattern, options.width_mm, options.scale)
@@ -166,7 +164,98 @@ def compile_drawing(drawing: Drawing, options: CompileOptions, orientation: Orie
         orientation=orientation,
         crease_claimed=layers.claimed,
         crease_kept=layers.kept,
+        fidelity=layers.fidelity,
     )
+
+
+def _cleaned(drawing: Drawing, options: CompileOptions,
+             orientation: Orientation) -> tuple[CreasePattern, Any]:
+    """The drawing mirrored or turned over as asked, then cleaned (before sizing)."""
+    pattern = drawing.pattern
+    if options.mirror:
+        pattern = pattern.reflected(turn_over=False)
+    if orientation.turned_over:
+        pattern = pattern.reflected(turn_over=True)
+    return clean(pattern)
+
+
+def kept_or_warned(chart: Chart, drawing: Drawing, options: CompileOptions) -> Chart:
+    """``chart``, with a warning when it keeps too little of its pattern
+    (:mod:`origaknit.knit.fidelity`) that names the ``--width-mm`` that would keep it, found
+    by re-measuring the pattern at wider sheets."""
+    fidelity = chart.fidelity
+    if fidelity is None or fidelity.faithful:
+        return chart
+    drawn = chart.sheet_mm[chart.orientation.quarter_turns % 2]  # as --width-mm reads it
+    text = (f"at {chart.gauge} and {drawn:.0f} mm wide the chart "
+            f"{fidelity.words()}: too little to fold as the pattern")
+    try:
+        text += "; " + wider_sheet(drawing, options, chart.orientation)
+    except (PatternError, FitError):
+        pass
+    return replace(chart, warnings=(*chart.warnings, bounded(text)))
+
+
+#: Each wider sheet tried is this many times the last; then the step found is halved.
+_WIDER, _HALVINGS = 1.5, 4
+
+
+def wider_sheet(drawing: Drawing, options: CompileOptions, orientation: Orientation) -> str:
+    """The ``--width-mm`` at which the pattern keeps what :data:`~origaknit.knit.fidelity.
+    TARGET_KEPT` asks, measured there, or what it keeps at the widest sheet the machine's
+    needles take.
+
+    Sheets 1.5 times wider each step are measured up to the widest that fits, then the step
+    that first reaches the target is halved a few times; the width given is rounded up and
+    measured again, so the share quoted is the one that width gives."""
+    from .knit.stitching import fidelity_at
+
+    gauge = options.require_gauge()
+    table = rules_for(options)
+    bed = load_machine(options.machine)
+    pattern, _ = _cleaned(drawing, options, orientation)
+    _, start = sized(pattern, options.width_mm, options.scale)
+    drawn = start.width_mm
+
+    def laid(width: float) -> tuple[Sheet, Grid, CreasePattern]:
+        resized, sheet = sized(pattern, width)
+        if orientation.quarter_turns:
+            resized = orientation.turn(resized)
+            sheet = find_sheet(resized)
+        return sheet, Grid.over(sheet, gauge), resized
+
+    sheet, _, _ = laid(drawn)
+    across = sheet.width_mm / drawn  # width on the machine per drawn width
+    widest = math.floor((bed.needles + 0.499) / gauge.stitches_per_cm * 10 / across)
+
+    def at(width: float):  # -> Fidelity
+        sheet, grid, resized = laid(width)
+        return fidelity_at(resized, sheet, grid, table, fusible=options.fusible)
+
+    low, high, width = drawn, None, drawn
+    while high is None and width < widest:
+        width = min(width * _WIDER, widest)
+        if at(width).good:
+            high = width
+        else:
+            low = width
+    if high is None:
+        return (f"even at --width-mm {widest:g}, the widest the {bed.name}'s {bed.needles} "
+                f"needles take, it would {at(widest).gain()}: simplify the pattern or "
+                "knit a part of it")
+    for _ in range(_HALVINGS):
+        middle = (low + high) / 2
+        if at(middle).good:
+            high = middle
+        else:
+            low = middle
+    step = 10 if high >= 100 else 1
+    width = min(math.ceil(high / step) * step, widest)
+    fidelity = at(width)
+    if not fidelity.good:
+        width, fidelity = high, at(high)
+        width = round(width, 1)
+    return f"at --width-mm {width:g} it would {fidelity.gain()}"
 
 
 class _Clock:

@@ -181,6 +181,7 @@ OPTIONS: tuple[Option, ...] = (
     Option("selection-invert", "selection_invert", _flag),
     Option("selection-mirror", "selection_mirror", _flag),
     Option("png-proportions", "png_proportions", _proportions),
+    Option("strict", "strict", _flag),
 )
 BY_NAME = {o.name: o for o in OPTIONS}
 BY_ATTRIBUTE = {o.attribute: o for o in OPTIONS}
@@ -245,6 +246,9 @@ class CompileOptions:
     selection_mirror: bool = False
     #: the chart PNG's and preview's cells: square, or at the gauge's proportions
     png_proportions: str = "square"
+    #: a chart that keeps too little of its pattern (:mod:`origaknit.knit.fidelity`) fails
+    #: the run (exit status 1) instead of only warning, for CI
+    strict: bool = False
     #: where each value came from (``default``, ``command line``, a project file), for config
     origins: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
 

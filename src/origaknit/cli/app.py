@@ -168,6 +168,9 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
                      help="Chart PNG and preview cells: square, or as wide and tall as a "
                           "stitch and a row (the piece as it comes off the machine)  "
                           "[default: square]"),
+        click.option("--strict/--no-strict", default=None,
+                     help="Fail (exit status 1) on a chart that keeps too little of its "
+                          "pattern (creases finer than a stitch), instead of warning."),
         click.option("--no-project", is_flag=True, help="Ignore origaknit.yaml project files."),
         click.option("-r", "--recursive", is_flag=True, help="Look for patterns in subfolders."),
     ]

@@ -64,10 +64,22 @@ class Result:
     #: knitter has a route, so these do not make the run incomplete. The reason ends with the
     #: outputs written instead.
     covered: dict[str, str] = field(default_factory=dict)
+    #: how much of its pattern the chart keeps (:class:`origaknit.knit.fidelity.Fidelity`)
+    fidelity: Any = None
 
     @property
     def ok(self) -> bool:
         return self.error is None
+
+    @property
+    def unfaithful(self) -> bool:
+        """Compiled into a chart that keeps too little of its pattern."""
+        return self.ok and self.fidelity is not None and not self.fidelity.faithful
+
+    @property
+    def strict_failure(self) -> bool:
+        """Unfaithful under ``--strict``: the run fails."""
+        return self.unfaithful and self.job.options.strict
 
     @property
     def complete(self) -> bool:
@@ -220,6 +232,7 @@ def _compile_and_write(job: Job, output_dir: str) -> Result:
         del result.missing[fmt]
     result.timings = timings
     result.gauge = str(chart.gauge)
+    result.fidelity = chart.fidelity
     return result
 
 

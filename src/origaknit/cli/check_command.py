@@ -48,13 +48,16 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
     Goldens are <stem>.chart.json files laid out as `compile -o GOLDEN_DIR` writes them;
     GOLDEN_DIR/origaknit-goldens.txt lists those check wrote (--prune deletes only those).
     Exit status 1 on any changed chart, new pattern without a golden, extra golden, bad
-    golden, or pattern that does not compile; with --update, only for the last.
+    golden, or pattern that does not compile; with --update, only for the last. A chart that
+    keeps too little of its pattern is warned about (and --update stores it); with --strict
+    it fails the check, and --update does not store it.
     """
     from ..errors import OrigaknitError
     from .batch import run
     from .golden_check import (
         CHECK_ORDER,
         FAILED_TO_COMPILE,
+        STRICT_FAILURE,
         UPDATE_ORDER,
         CheckWork,
         check_layout,
@@ -100,6 +103,14 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
                               + (" (dry run)" if dry_run and status != "unchanged" else ""))
         else:
             progress.echo(result.extra["report"])
+        if result.unfaithful and status != "not stored (--strict)":
+            progress.echo(f"origaknit: warning: {result.job.source}: the chart "
+                          f"{result.fidelity.words()}"
+                          + ("; the golden stores it as it is" if update else "")
+                          + " (compile it to see the --width-mm that would keep it; --strict "
+                          "fails the check on it)", err=True)
+            if result.strict_failure:
+                tally[STRICT_FAILURE] = tally.get(STRICT_FAILURE, 0) + 1
         progress.show()
     progress.clear()
     folders = any(Path(p).is_dir() for p in patterns)
@@ -128,7 +139,7 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
     click.echo(f"check: {summary}" + (" (dry run: nothing written or removed)"
                                       if dry_run else ""))
     if update:
-        bad = sum(tally.get(k, 0) for k in FAILED_TO_COMPILE)
+        bad = sum(tally.get(k, 0) for k in (*FAILED_TO_COMPILE, STRICT_FAILURE))
     else:
         bad = sum(n for k, n in tally.items() if k != "same")
     sys.exit(1 if bad else 0)

@@ -48,7 +48,7 @@ def compile_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], rec
             click.echo(f"origaknit: note: {note}", err=True)
     progress = Progress([str(job.source) for job in planned], not quiet)
     results = []
-    failed = incomplete = 0
+    failed = incomplete = strict = 0
     progress.show()
     for result in run(planned, CompileWork(output_dir), workers=workers(jobs),
                       timeout=time_limit(timeout, len(planned))):
@@ -67,6 +67,11 @@ def compile_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], rec
                 progress.echo(f"origaknit: note: {result.job.source}: {fmt} not written: {why}",
                               err=True)
             incomplete += bool(result.missing)
+            if result.strict_failure:
+                strict += 1
+                progress.echo(f"origaknit: error: {result.job.source}: the chart keeps too "
+                              "little of its pattern (--strict; the warning above says the "
+                              "width that would keep it)", err=True)
             if not quiet and len(planned) == 1:
                 progress.echo(_summary(result))
             if verbose:
@@ -78,7 +83,7 @@ def compile_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], rec
     progress.clear()
     if not quiet and len(planned) > 1:
         click.echo(_table(results, len(planned)))
-    sys.exit(1 if failed or incomplete else 0)
+    sys.exit(1 if failed or incomplete or strict else 0)
 
 
 def check_output_dir(output_dir: str) -> None:
@@ -120,7 +125,9 @@ def _summary(result: Any) -> str:
         lines.append(f"  cleanup: {note}")
     if result.warnings:
         lines.append(f"  {len(result.warnings)} warning(s), printed above")
-    lines.append("  wrote " + ", ".join(result.outputs))
+    if result.unfaithful:
+        lines.append(f"  pattern kept: {result.fidelity.status()} (see the warning above)")
+    lines.append("  wrote " + (", ".join(result.outputs) or "nothing"))
     if result.missing:
         lines.append("  not written (asked for): " + "; ".join(
             f"{fmt} ({why})" for fmt, why in result.missing.items()))
@@ -145,9 +152,7 @@ def _table(results: list[Any], planned: int) -> str:
             rows.append((str(r.job.source), f"{r.width} x {r.height}",
                          f"{r.width / g.stitches_per_cm:.1f} x {r.height / g.rows_per_cm:.1f}",
                          str(n["p"]), str(n["t"]), str(n["l"] + n["r"]), str(n["fusible"]),
-                         str(len(r.warnings)),
-                         f"no {', '.join(r.missing)}" if r.missing else
-                         f"ok, no {', '.join(r.covered)}" if r.covered else "ok"))
+                         str(len(r.warnings)), _status(r)))
         else:
             rows.append((str(r.job.source), "-", "-", "-", "-", "-", "-", "-", "failed"))
     widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
@@ -156,9 +161,28 @@ def _table(results: list[Any], planned: int) -> str:
                        for i, cell in enumerate(row)).rstrip() for row in rows]
     ok = sum(1 for r in results if r.ok)
     incomplete = sum(1 for r in results if r.ok and r.missing)
+    unfaithful = sum(1 for r in results if r.unfaithful)
     failed = len(results) - ok
     skipped = planned - len(results)
-    tail = (f"{ok} compiled" + (f" ({incomplete} without every output asked for)"
-                                if incomplete else "")
+    notes = [f"{incomplete} without every output asked for"] if incomplete else []
+    if unfaithful:
+        notes.append(f"{unfaithful} keeping too little of the pattern")
+    tail = (f"{ok} compiled" + (f" ({'; '.join(notes)})" if notes else "")
             + f", {failed} failed" + (f", {skipped} not tried" if skipped else ""))
     return "\n".join(lines + [tail])
+
+
+def _status(result: Any) -> str:
+    """A compiled pattern's status word: ``ok``, the outputs missing, or how little of the
+    pattern the chart keeps (``keeps 4%``, failed under --strict)."""
+    words = []
+    if result.unfaithful:
+        words.append(result.fidelity.status() + (" (strict: failed)"
+                                                  if result.job.options.strict else ""))
+    if result.missing:
+        words.append(f"no {', '.join(result.missing)}")
+    elif result.covered:
+        words.append(f"no {', '.join(result.covered)}")
+    if not words or (result.covered and not result.missing and not result.unfaithful):
+        words.insert(0, "ok")
+    return ", ".join(words)

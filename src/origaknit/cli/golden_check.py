@@ -31,10 +31,13 @@ GOLDEN_SUFFIX = ".chart.json"
 #: Statuses, in the order the summary lists them; the first group is a check's, the second
 #: an update's. Only "same" (check) and "new"/"updated"/"unchanged" (update) are success.
 CHECK_ORDER = ("same", "changed", "new (no golden)", "no longer compiles", "does not compile",
-               "bad golden", "extra golden")
+               "bad golden", "keeping too little (--strict)", "extra golden")
 UPDATE_ORDER = ("new", "updated", "unchanged", "no longer compiles", "does not compile",
-                "removed")
-FAILED_TO_COMPILE = ("no longer compiles", "does not compile")
+                "not stored (--strict)", "removed")
+FAILED_TO_COMPILE = ("no longer compiles", "does not compile", "not stored (--strict)")
+#: Counted besides a pattern's status: a chart that keeps too little of its pattern
+#: (:mod:`origaknit.knit.fidelity`) under --strict.
+STRICT_FAILURE = "keeping too little (--strict)"
 
 
 def golden_key(job: Job) -> str:
@@ -84,7 +87,7 @@ class CheckWork:
             return self.failed(job, OUT_OF_MEMORY)
         except Exception as exc:  # noqa: BLE001 - a bug must not stop the check
             return self.failed(job, internal_error(exc))
-        result = Result(job, width=chart.width, height=chart.height)
+        result = Result(job, width=chart.width, height=chart.height, fidelity=chart.fidelity)
         golden = golden_path(self.golden_dir, job)
         if self.update:
             return self._update(result, chart, golden)
@@ -130,6 +133,12 @@ class CheckWork:
         from ..tools.chart_diff import compare
 
         status = "new"
+        if result.strict_failure:
+            result.extra = {"status": "not stored (--strict)",
+                            "report": f"{result.job.source}: golden not stored: the chart "
+                                      f"{result.fidelity.words()} (--strict; compile it to see "
+                                      "the --width-mm that would keep it)"}
+            return result
         if golden.is_file():
             try:
                 status = "unchanged" if compare(read_chart(golden), chart).same else "updated"

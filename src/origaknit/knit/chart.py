@@ -11,13 +11,16 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import ChartFileError, OrigaknitError, clipped, quoted, read_document
 from ..pattern.orientation import Orientation
 from .gauge import Gauge
+
+if TYPE_CHECKING:
+    from .fidelity import Fidelity
 
 KNIT, PURL, TUCK, LEFT_TWIST, RIGHT_TWIST, NO_STITCH = "k", "p", "t", "l", "r", "."
 MAIN, FUSIBLE, NO_YARN = "a", "f", "."
@@ -103,6 +106,8 @@ class Chart:
     #: fusible blocks narrower than this were knitted in the main yarn alone
     #: (``--min-fusible``); recorded in the JSON only when above 1
     min_fusible: int = field(default=1, compare=False)
+    #: how much of its pattern the chart keeps (:mod:`.fidelity`); None when read from JSON
+    fidelity: Fidelity | None = field(default=None, compare=False, repr=False)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Chart):
@@ -248,7 +253,8 @@ class Chart:
             gauge = Gauge(float(spec["stitches_per_cm"]), float(spec["rows_per_cm"]))
             orientation = (Orientation.from_dict(doc["orientation"]) if "orientation" in doc
                            else Orientation())
-            return cls(str(doc.get("source", "")), gauge, *layers, joins=joins,
+            stitches, yarns, units = layers
+            return cls(str(doc.get("source", "")), gauge, stitches, yarns, units, joins=joins,
                        sheet_mm=(float(sheet.get("width", 0)), float(sheet.get("height", 0))),
                        warnings=tuple(doc.get("warnings", ())),
                        cleanup=tuple(doc.get("cleanup", ())), orientation=orientation,

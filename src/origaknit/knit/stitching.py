@@ -17,6 +17,7 @@ from ..pattern.geometry import classify, clip_to_frame
 from ..pattern.model import Crease, CreasePattern
 from ..pattern.sheet import Sheet, cell_mask
 from . import chart as C
+from .fidelity import Fidelity, measure
 from .grid import Grid
 from .rules import Rules
 
@@ -40,6 +41,8 @@ class Layers:
     #: its stitch, and how many of them hold that stitch in the resolved chart
     claimed: np.ndarray | None = None
     kept: np.ndarray | None = None
+    #: how much of the pattern the chart keeps (None: not measured)
+    fidelity: Fidelity | None = None
 
 
 def _expand(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -88,7 +91,33 @@ def stitch_layers(pattern: CreasePattern, sheet: Sheet, grid: Grid, rules: Rules
     warnings = claimed.warnings + diagnose(claimed, stitches, pattern, sheet, grid)
     wanted, kept = survival(claimed.claims, stitches, len(pattern.creases))
     return Layers(stitches, yarns, units, index, warnings,
-                  _claimants(claimed.claims, grid, index >= 0), wanted, kept)
+                  _claimants(claimed.claims, grid, index >= 0), wanted, kept,
+                  fidelity_of(claimed, pattern, grid, stitches, yarns, index, fusible))
+
+
+def fidelity_at(pattern: CreasePattern, sheet: Sheet, grid: Grid, rules: Rules,
+                *, fusible: bool = True) -> Fidelity:
+    """How much of ``pattern`` a chart on ``grid`` would keep, without the chart's
+    diagnosis: what a search over sheet widths re-measures."""
+    claimed = claim(pattern, sheet, grid, rules)
+    stitches, yarns, _, index = _resolve(claimed.claims, grid, sheet, fusible,
+                                         rules.wale_clearance)
+    return fidelity_of(claimed, pattern, grid, stitches, yarns, index, fusible)
+
+
+def fidelity_of(claimed: Claimed, pattern: CreasePattern, grid: Grid, stitches: np.ndarray,
+                yarns: np.ndarray, index: np.ndarray, fusible: bool) -> Fidelity:
+    """The :func:`~origaknit.knit.fidelity.measure` of a resolved chart."""
+    count = len(pattern.creases)
+    cls = np.full(count, "", dtype="<U10")
+    cls[claimed.fold_ids] = claimed.orientation
+    letters = pattern.assignments() if count else np.zeros(0, "<U1")
+    claims = {C.PURL: claimed.claims.get("purl"), C.TUCK: claimed.claims.get("tuck"),
+              C.LEFT_TWIST: claimed.claims.get(C.LEFT_TWIST),
+              C.RIGHT_TWIST: claimed.claims.get(C.RIGHT_TWIST)}
+    measured = claimed.fold_ids[claimed.wanted != "none"]
+    return measure(claims, stitches, yarns, index, measured, claimed.xy, cls, letters,
+                   (grid.cell_w, grid.cell_h), fusible)
 
 
 def survival(claims: _Claims, stitched: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:

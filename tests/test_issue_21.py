@@ -1,0 +1,132 @@
+"""A newcomer's first hour: charts that keep too little of their pattern say so (and fail under
+--strict), output that reads, refusals that point at the fix."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+import origaknit
+from origaknit.cli import main
+from origaknit.knit.fidelity import MIN_KEPT, TARGET_KEPT
+
+from conftest import GAUGE, PATTERNS
+
+BASE = str(PATTERNS / "preliminary-base.svg")
+
+
+def run(*args: str, cwd: Path | None = None):
+    import os
+
+    old = os.getcwd()
+    if cwd is not None:
+        os.chdir(cwd)
+    try:
+        return CliRunner().invoke(main, list(args), catch_exceptions=False)
+    finally:
+        os.chdir(old)
+
+
+def maze_svg(size: int = 12) -> str:
+    """A maze-like drawing of 1 mm walls on a ``size`` mm sheet: far finer than a stitch."""
+    walls = []
+    for i in range(1, size):
+        for j in range(size):
+            colour = "#ff0000" if (i * j) % 2 else "#0000ff"
+            if (i + j) % 3 == 0:
+                walls.append(f'<line x1="{j}" y1="{i}" x2="{j + 1}" y2="{i}" stroke="{colour}"/>')
+            elif (i + j) % 3 == 1:
+                walls.append(f'<line x1="{i}" y1="{j}" x2="{i}" y2="{j + 1}" stroke="{colour}"/>')
+    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{size}mm" height="{size}mm" '
+            f'viewBox="0 0 {size} {size}"><path d="M0 0H{size}V{size}H0Z" stroke="#000000" '
+            f'fill="none"/>{"".join(walls)}</svg>')
+
+
+@pytest.fixture
+def maze(tmp_path: Path) -> Path:
+    path = tmp_path / "maze.svg"
+    path.write_text(maze_svg(), encoding="utf-8")
+    return path
+
+
+def kept_warning(warnings) -> str:
+    found = [w for w in warnings if "too little to fold as the pattern" in w]
+    assert len(found) == 1, warnings
+    return found[0]
+
+
+def test_a_maze_finer_than_a_stitch_warns_with_a_computed_width(maze):
+    chart = origaknit.compile(maze, GAUGE)
+    assert not chart.fidelity.faithful and chart.fidelity.kept < MIN_KEPT
+    text = kept_warning(chart.warnings)
+    assert f"at {GAUGE} and 12 mm wide the chart keeps" in text
+    width = float(re.search(r"at --width-mm ([\d.]+) it would keep (\d+)%", text).group(1))
+    share = int(re.search(r"it would keep (\d+)%", text).group(1))
+    # the width quoted is measured, not guessed: compiled there, the chart keeps that share
+    wider = origaknit.compile(maze, GAUGE, width_mm=width)
+    assert wider.fidelity.kept >= TARGET_KEPT and round(wider.fidelity.kept * 100) == share
+    assert not [w for w in wider.warnings if "too little" in w]
+
+
+def test_shipped_patterns_keep_their_creases():
+    for path in sorted(PATTERNS.glob("*.svg")) + sorted((PATTERNS / "library").glob("*.svg")):
+        chart = origaknit.compile(path, GAUGE)
+        assert chart.fidelity.faithful, (path, chart.fidelity)
+
+
+def test_a_fine_grid_keeps_little_and_the_width_search_stops_at_the_bed():
+    from origaknit.tools.generate import generate
+
+    fine = generate("miura-ori", cells_x=40, cells_y=8, cell_width=2, cell_height=2)
+    chart = origaknit.compile(fine, GAUGE, width_mm=30)
+    text = kept_warning(chart.warnings)
+    assert "--width-mm" in text
+
+
+def test_compile_warns_and_strict_fails(maze, tmp_path):
+    out = tmp_path / "out"
+    result = run("compile", str(maze), "-g", GAUGE, "-o", str(out), "-f", "json")
+    assert result.exit_code == 0, result.output
+    assert "too little to fold as the pattern" in result.output
+    assert "pattern kept: keeps" in result.output
+    strict = run("compile", str(maze), "-g", GAUGE, "-o", str(out), "-f", "json", "--strict")
+    assert strict.exit_code == 1
+    assert "keeps too little of its pattern (--strict" in strict.output
+
+
+def test_strict_in_the_project_file(maze, tmp_path):
+    (tmp_path / "origaknit.yaml").write_text(f"gauge: {GAUGE}\nstrict: true\n")
+    result = run("compile", str(maze), "-o", str(tmp_path / "out"), "-f", "json")
+    assert result.exit_code == 1
+    assert run("compile", str(maze), "-o", str(tmp_path / "out"), "-f", "json",
+               "--no-strict").exit_code == 0
+
+
+def test_the_batch_table_shows_what_the_chart_keeps(maze, tmp_path):
+    result = run("compile", str(maze), BASE, "-g", GAUGE, "-o", str(tmp_path / "out"),
+                 "-f", "json", "-j", "1")
+    assert result.exit_code == 0, result.output
+    line = next(x for x in result.output.splitlines() if x.startswith(str(maze)) and "x" in x
+                and "warning" not in x)
+    assert re.search(r"keeps \d+%$", line), line
+    assert re.search(r"preliminary-base.svg .* ok$", result.output, re.M)
+    assert "1 keeping too little of the pattern" in result.output
+
+
+def test_check_update_warns_of_a_noisy_golden_and_strict_refuses_it(maze, tmp_path):
+    golden = tmp_path / "golden"
+    result = run("check", str(golden), str(maze), "-g", GAUGE, "--update")
+    assert result.exit_code == 0, result.output
+    assert "golden stores it as it is" in result.output
+    assert (golden / "maze.chart.json").is_file()
+    plain = run("check", str(golden), str(maze), "-g", GAUGE)
+    assert plain.exit_code == 0 and "keeps" in plain.output
+    strict = run("check", str(golden), str(maze), "-g", GAUGE, "--strict")
+    assert strict.exit_code == 1 and "1 keeping too little (--strict)" in strict.output
+    other = tmp_path / "other"
+    refused = run("check", str(other), str(maze), "-g", GAUGE, "--update", "--strict")
+    assert refused.exit_code == 1 and "golden not stored" in refused.output
+    assert not (other / "maze.chart.json").exists()

@@ -130,3 +130,43 @@ def test_check_update_warns_of_a_noisy_golden_and_strict_refuses_it(maze, tmp_pa
     refused = run("check", str(other), str(maze), "-g", GAUGE, "--update", "--strict")
     assert refused.exit_code == 1 and "golden not stored" in refused.output
     assert not (other / "maze.chart.json").exists()
+
+
+def grid_of_mountains(lines: int = 40, size: float = 100.0) -> str:
+    """Mountains only, crossing at every vertex: each vertex breaks Maekawa."""
+    step = size / (lines + 1)
+    body = "".join(
+        f'<line x1="{k * step}" y1="0" x2="{k * step}" y2="{size}" stroke="#ff0000"/>'
+        f'<line x1="0" y1="{k * step}" x2="{size}" y2="{k * step}" stroke="#ff0000"/>'
+        for k in range(1, lines + 1))
+    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{size}mm" height="{size}mm" '
+            f'viewBox="0 0 {size} {size}"><path d="M0 0H{size}V{size}H0Z" stroke="#000000" '
+            f'fill="none"/>{body}</svg>')
+
+
+def test_lint_groups_thousands_of_findings_into_a_few_lines(tmp_path):
+    path = tmp_path / "grid.svg"
+    path.write_text(grid_of_mountains(), encoding="utf-8")
+    result = run("lint", str(path))
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert len(lines) <= 30, result.output
+    assert f"{path}: warning: maekawa: 1,600 findings" in lines
+    assert "  ... and 1,597 more (-v lists them all)" in lines
+    assert lines[-1] == "lint: 1 file, 0 errors, 1,600 warnings in 1 check"
+    assert len(run("lint", str(path), "-v").output.splitlines()) == 1 + 1600 + 1
+    assert run("lint", str(path), "-q").output == ""
+
+
+def test_lint_quiet_keeps_the_errors(tmp_path):
+    bad = tmp_path / "x.svg"
+    bad.write_text("<svg")
+    result = run("lint", str(bad), BASE, "-q")
+    assert result.exit_code == 1
+    assert result.output.startswith(f"{bad}: error: ") and result.output.count("\n") == 1
+
+
+@pytest.mark.parametrize("command", [["compile", BASE, "-g", GAUGE], ["lint", BASE]])
+def test_quiet_and_verbose_together_are_a_usage_error(command):
+    result = run(*command, "-q", "-v")
+    assert result.exit_code == 2 and "give -q or -v, not both" in result.output

@@ -36,6 +36,12 @@ def fail(exc: Exception) -> NoReturn:
     sys.exit(exc.exit_status if isinstance(exc, OrigaknitError) else 2)
 
 
+def quiet_and_verbose(quiet: bool, verbose: bool) -> None:
+    """Refuse ``-q`` with ``-v``: they ask for less and more at once."""
+    if quiet and verbose:
+        fail(usage("give -q or -v, not both"))
+
+
 def usage(message: str) -> Exception:
     """A usage error (exit status 2) for ``fail``."""
     from ..errors import UsageError

@@ -14,6 +14,7 @@ from .app import (
     fail,
     main,
     plan_jobs,
+    quiet_and_verbose,
     time_limit,
     timeout_option,
     usage,
@@ -41,6 +42,7 @@ def compile_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], rec
     """
     from .batch import CompileWork, run, skipped_folders
 
+    quiet_and_verbose(quiet, verbose)
     check_output_dir(output_dir)
     planned = plan_jobs(patterns, cli_settings, recursive, no_project)
     if not quiet:

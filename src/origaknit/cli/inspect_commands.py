@@ -9,7 +9,7 @@ from typing import Any
 import click
 
 from ..options import DEFAULT_CONVENTION, DEFAULT_MACHINE
-from .app import CONTEXT, compile_options, error, fail, main
+from .app import CONTEXT, compile_options, error, fail, main, quiet_and_verbose
 
 
 @main.command("diff", context_settings=CONTEXT,
@@ -92,19 +92,28 @@ def info_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
 @main.command("lint", context_settings=CONTEXT,
               short_help="Check a pattern before knitting it.")
 @_pattern_options
+@click.option("-q", "--quiet", is_flag=True, help="Print errors only, and no summary line.")
+@click.option("-v", "--verbose", is_flag=True,
+              help="Print every finding, not the first few of each check.")
 def lint_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float | None,
-                 scale: float | None, convention: str, machine: str, as_json: bool) -> None:
+                 scale: float | None, convention: str, machine: str, as_json: bool,
+                 quiet: bool, verbose: bool) -> None:
     """Check each PATTERN (.svg, .fold, .cp or .opx) before knitting: flat-foldability
     (Maekawa, Kawasaki) at interior vertices, unassigned creases, creases near an orientation
-    threshold, and with a gauge, creases shorter than a stitch or too close together. Exit 1
-    only for errors: what would make compile fail or knit a wrong chart."""
+    threshold, and with a gauge, creases shorter than a stitch or too close together.
+
+    Findings are grouped per check with a count and the first few places (-v: all), then a
+    summary line. Exit 1 only for errors: what would make compile fail or knit a wrong
+    chart."""
     import json
 
     from ..errors import OrigaknitError
-    from ..tools.lint import lint_file
+    from ..tools.lint import lint_file, report_lines, summary_line
 
+    quiet_and_verbose(quiet, verbose)
     errors = 0
     report = []
+    everything = []
     for pattern in patterns:
         try:
             findings = lint_file(pattern, gauge=gauge, width_mm=width_mm, scale=scale,
@@ -112,14 +121,15 @@ def lint_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
         except OrigaknitError as exc:
             fail(exc)
         errors += sum(1 for f in findings if f.level == "error")
+        everything += findings
         report.append({"file": pattern, "findings": [f.to_dict() for f in findings]})
         if not as_json:
-            if not findings:
-                click.echo(f"{pattern}: no problems found")
-            for f in findings:
-                click.echo(f"{pattern}: {f.level}: {f.message}")
+            for line in report_lines(pattern, findings, quiet=quiet, verbose=verbose):
+                click.echo(line)
     if as_json:
         click.echo(json.dumps(report, indent=1))
+    elif not quiet:
+        click.echo(summary_line(len(patterns), everything))
     sys.exit(1 if errors else 0)
 
 

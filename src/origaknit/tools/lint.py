@@ -212,6 +212,45 @@ def _size_checks(folds: list[Any], xy: np.ndarray, gauge: Gauge, rules: Rules) -
     return out
 
 
+#: Places printed per check without ``-v``: a file with thousands of findings stays readable.
+SHOWN = 3
+
+
+def report_lines(path: str, findings: list[Finding], *, quiet: bool = False,
+                 verbose: bool = False) -> list[str]:
+    """``lint``'s text for one file: findings grouped per check (errors first), each group
+    with its count and its first :data:`SHOWN` places (all with ``verbose``); ``quiet``
+    keeps the errors only."""
+    if quiet:
+        findings = [f for f in findings if f.level == "error"]
+    if not findings:
+        return [] if quiet else [f"{path}: no problems found"]
+    groups: dict[tuple[str, str], list[Finding]] = {}
+    for f in sorted(findings, key=lambda f: f.level != "error"):
+        groups.setdefault((f.level, f.check), []).append(f)
+    lines = []
+    for (level, check), found in groups.items():
+        if len(found) == 1:
+            lines.append(f"{path}: {level}: {found[0].message}")
+            continue
+        lines.append(f"{path}: {level}: {check}: {len(found):,} findings")
+        shown = found if verbose else found[:SHOWN]
+        lines += [f"  {f.message}" for f in shown]
+        if len(found) > len(shown):
+            lines.append(f"  ... and {len(found) - len(shown):,} more (-v lists them all)")
+    return lines
+
+
+def summary_line(files: int, findings: list[Finding]) -> str:
+    """The last line of ``lint``: files, errors and warnings, and in how many checks."""
+    errors = sum(1 for f in findings if f.level == "error")
+    warnings = len(findings) - errors
+    checks = len({(f.level, f.check) for f in findings})
+    return (f"lint: {files} file{'s' if files != 1 else ''}, {errors:,} error"
+            f"{'s' if errors != 1 else ''}, {warnings:,} warning{'s' if warnings != 1 else ''}"
+            + (f" in {checks} check{'s' if checks != 1 else ''}" if checks else ""))
+
+
 def lint_file(path: str | Path, *, gauge: str | Gauge | None = None,
               width_mm: float | None = None, scale: float | None = None,
               convention: str = DEFAULT_CONVENTION,

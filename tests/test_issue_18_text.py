@@ -84,8 +84,9 @@ def test_ec1_refused_beside_a_written_needles_image_is_a_note_and_exit_0(tmp_pat
     assert "needs a period of at most 60" in notes[0]
     assert notes[0].endswith("needles written instead")
     assert "not written (asked for)" not in result.output and "error" not in result.output
-    # nothing usable for the selection written: still exit 1
-    alone = run("compile", KRESLING, "-g", GAUGE, "-f", "instructions,ec1", "-o",
+    # nothing usable for the selection written: still exit 1 (with the instructions, the
+    # needles image they name comes along and is that route)
+    alone = run("compile", KRESLING, "-g", GAUGE, "-f", "json,ec1", "-o",
                 tmp_path / "alone", "--yarns", "laid-in")
     assert alone.exit_code == 1
     assert "not written (asked for): ec1 (" in alone.output

@@ -170,3 +170,39 @@ def test_lint_quiet_keeps_the_errors(tmp_path):
 def test_quiet_and_verbose_together_are_a_usage_error(command):
     result = run(*command, "-q", "-v")
     assert result.exit_code == 2 and "give -q or -v, not both" in result.output
+
+
+MIURA = str(PATTERNS / "library" / "miura-ori.svg")
+KRESLING = str(PATTERNS / "library" / "kresling.svg")
+
+
+def test_instructions_come_with_the_selection_files_they_name(tmp_path):
+    result = run("compile", MIURA, "-g", GAUGE, "-f", "instructions", "-o", str(tmp_path))
+    assert result.exit_code == 0, result.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "miura-ori.ec1.svg", "miura-ori.instructions.md", "miura-ori.needles.png"]
+    page = (tmp_path / "miura-ori.instructions.md").read_text()
+    assert "`miura-ori.needles.png`" in page and "`miura-ori.ec1.svg`" in page
+    assert "not written" not in page
+
+
+def test_a_named_selection_file_that_cannot_be_made_is_marked_not_written(tmp_path):
+    result = run("compile", KRESLING, "-g", GAUGE, "-f", "instructions", "-o", str(tmp_path),
+                 "--yarns", "laid-in")
+    assert result.exit_code == 0, result.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "kresling.instructions.md", "kresling.needles.png"]
+    page = (tmp_path / "kresling.instructions.md").read_text()
+    assert "(`kresling.ec1.svg`; not written: the tuck selection does not repeat" in page
+    assert "ec1.svg, which the instructions name, not written:" in result.output
+    # asked for by name beside the instructions, the needles image is its route: exit 0
+    both = run("compile", KRESLING, "-g", GAUGE, "-f", "instructions,ec1", "-o",
+               str(tmp_path / "both"), "--yarns", "laid-in")
+    assert both.exit_code == 0 and "ec1 not written" in both.output
+
+
+def test_instructions_without_tuck_rows_name_no_selection_file(tmp_path):
+    result = run("compile", str(PATTERNS / "vertical-valley.svg"), "-g", GAUGE, "-f",
+                 "instructions", "-o", str(tmp_path))
+    assert result.exit_code == 0
+    assert [p.name for p in tmp_path.iterdir()] == ["vertical-valley.instructions.md"]

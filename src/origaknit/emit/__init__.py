@@ -23,6 +23,8 @@ class _Render:
         self._report: Any = None
         #: the plan's feasibility warnings, for the summary
         self.notes: list[str] = []
+        #: selection outputs the instructions name that were not written: format -> why
+        self.unwritten: dict[str, str] = {}
 
     def plan(self, chart: Chart) -> Any:
         if self._plan is None:
@@ -60,7 +62,7 @@ def _png(chart: Chart, job: _Render) -> bytes:
 def _instructions(chart: Chart, job: _Render) -> bytes:
     from .instructions import render_instructions
 
-    return render_instructions(job.plan(chart)).encode("utf-8")
+    return render_instructions(job.plan(chart), unwritten=job.unwritten).encode("utf-8")
 
 
 def _plan(chart: Chart, job: _Render) -> bytes:
@@ -121,6 +123,15 @@ RENDERERS: dict[str, Callable[[Chart, _Render], bytes]] = {
 }
 
 
+def with_referred(chart: Chart, job: _Render, chosen: tuple[str, ...]) -> tuple[str, ...]:
+    """``chosen`` and the selection outputs the instructions name (the needles image and the
+    EC1 sheet, or the punchcard, when the plan's tuck rows read a selection), so that the
+    page and the files it names are written together."""
+    from .instructions import referred_outputs
+
+    return tuple(dict.fromkeys((*chosen, *referred_outputs(job.plan(chart)))))
+
+
 def output_paths(stem: str, out_dir: str | Path, formats: Iterable[str]) -> dict[str, Path]:
     return {f: Path(out_dir) / f"{stem}{SUFFIXES[f]}" for f in formats}
 
@@ -145,8 +156,12 @@ def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
     chosen = parse_formats(formats) if formats is not None else options.formats
     out = Path(out_dir)
     job = _Render(options)
+    asked = set(chosen)
+    if "instructions" in chosen:
+        chosen = with_referred(chart, job, chosen)
     rendered = {}
-    for fmt in chosen:
+    # the instructions last: they mark the selection files that could not be written
+    for fmt in sorted(chosen, key=lambda f: f == "instructions"):
         start = time.perf_counter()
         try:
             rendered[fmt] = RENDERERS[fmt](chart, job)
@@ -156,11 +171,17 @@ def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
 
             if fmt not in OPTIONAL or not isinstance(exc, SelectionError):
                 raise
-            if not fmt.endswith("-txt"):
-                if skipped is not None:
-                    skipped[fmt] = exc.message
-                elif notes is not None:
-                    notes.append(f"no {SUFFIXES[fmt].lstrip('.')}: {exc.message}")
+            job.unwritten[fmt] = exc.message
+            if fmt.endswith("-txt"):
+                continue
+            if fmt not in asked:
+                if notes is not None:
+                    notes.append(f"{SUFFIXES[fmt].lstrip('.')}, which the instructions name, "
+                                 f"not written: {exc.message}")
+            elif skipped is not None:
+                skipped[fmt] = exc.message
+            elif notes is not None:
+                notes.append(f"no {SUFFIXES[fmt].lstrip('.')}: {exc.message}")
             continue
         if timings is not None:
             timings[fmt] = time.perf_counter() - start
@@ -173,7 +194,7 @@ def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
                              source=str(out)) from None
     if notes is not None:
         notes.extend(n for n in job.notes if n not in notes)
-    kept = tuple(f for f in chosen if f in rendered)
+    kept = tuple(f for f in chosen if f in rendered)  # in the order asked, the named ones after
     targets = output_paths(stem, out, kept)
     for target in targets.values():
         if target.is_dir():

@@ -7,6 +7,7 @@ its carriage pass, in the order the knitter meets it.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 from ..errors import listed
@@ -156,16 +157,37 @@ def heat_setting(heat: dict[str, Any], *, swatch: bool = False) -> str:
             "they stay soft.")
 
 
-def render_instructions(plan: Plan, *, swatch: bool = False) -> str:
+def render_instructions(plan: Plan, *, swatch: bool = False,
+                        unwritten: Mapping[str, str] | None = None) -> str:
     """The plan as Markdown; ``swatch`` for a gauge swatch, whose gauge is still to be
-    measured and whose fusible yarn is not heat-set before measuring."""
-    return "\n".join(_Writer(plan, swatch).lines()) + "\n"
+    measured and whose fusible yarn is not heat-set before measuring. ``unwritten`` maps the
+    selection outputs the page names that this run could not write to why: the page marks
+    them "not written"."""
+    return "\n".join(_Writer(plan, swatch, unwritten or {}).lines()) + "\n"
+
+
+def referred_outputs(plan: Plan) -> tuple[str, ...]:
+    """The selection outputs the instructions tell the knitter to use (``needles``, ``ec1``,
+    ``punchcard``): written with them, so that the page never names a file that is not there
+    without saying so."""
+    cam = any(isinstance(op, Tuck) and op.method == "tuck_cam"
+              for p in plan.passes for op in p.operations)
+    machine = plan.machine
+    if not cam:
+        return ()
+    if machine.patterning == "electronic":
+        return tuple(dict.fromkeys(["needles", *(route.output for route in machine.routes)]))
+    if machine.patterning == "punchcard":
+        return ("punchcard", "punchcard-txt")
+    return ()
 
 
 class _Writer:
-    def __init__(self, plan: Plan, swatch: bool = False) -> None:
+    def __init__(self, plan: Plan, swatch: bool = False,
+                 unwritten: Mapping[str, str] | None = None) -> None:
         self.plan = plan
         self.swatch = swatch
+        self.unwritten = unwritten or {}
         self.machine = plan.machine
         self.names = plan.needles(list(range(plan.chart.width)))
         self.index = {name: s for s, name in enumerate(self.names)}
@@ -176,6 +198,11 @@ class _Writer:
             plan.yarn_method, "lay_yarns")
         if any(p.blocks for p in plan.passes):
             self.used.add(laying)
+
+    def not_written(self, output: str) -> str:
+        """`` (not written: why)`` after a selection file this run could not write."""
+        why = self.unwritten.get(output)
+        return f"; not written: {why}" if why else ""
 
     def flag(self, method: str | None) -> str:
         return f" {FLAG}" if method and method in self.plan.unverified else ""
@@ -458,12 +485,14 @@ class _Writer:
                 columns = (f"its left column is your leftmost needle, {left}" if not
                            machine.knit_side else f"its left column is chart stitch 1, {right}")
                 out.append(f"- `{stem}.needles.png` covers needles {left} to {right}: its bottom "
-                           f"row is the first pass, {columns}, and {polarity}{flag}.")
+                           f"row is the first pass, {columns}, and {polarity}{flag}"
+                           f"{self.not_written('needles')}.")
                 for route in machine.routes:
                     source = f" (source: {route.source})" if route.source else ""
                     rflag = "" if route.verified else f" {FLAG}"
                     target = f"`{stem}.ec1.svg`" if route.output == "ec1" else \
                         f"`{stem}.{route.output}.png`"
+                    target += self.not_written(route.output)
                     out.append(f"- **{route.name}** ({target}): {route.text}{rflag}{source}.")
                     if route.name == "Ctrl+Knit":
                         out.extend(self._ctrl_knit_colour())
@@ -478,7 +507,8 @@ class _Writer:
             elif machine.patterning == "punchcard":
                 for route in machine.routes:
                     rflag = "" if route.verified else f" {FLAG}"
-                    out.append(f"- **{route.name}** (`{stem}.punchcard.svg`): {route.text}{rflag}.")
+                    out.append(f"- **{route.name}** (`{stem}.punchcard.svg`"
+                               f"{self.not_written('punchcard')}): {route.text}{rflag}.")
                 out.extend(self._unavailable_routes())
                 out.append(f"- Release the card before row {main[0].row}, the first "
                            f"{machine.main.name} row, so it turns one row per pass; lock it "

@@ -206,3 +206,30 @@ def test_instructions_without_tuck_rows_name_no_selection_file(tmp_path):
                  "instructions", "-o", str(tmp_path))
     assert result.exit_code == 0
     assert [p.name for p in tmp_path.iterdir()] == ["vertical-valley.instructions.md"]
+
+
+def test_a_misspelt_folder_is_no_such_file_even_with_a_project_gauge(tmp_path):
+    folder = tmp_path / "patterns"
+    folder.mkdir()
+    (folder / "x.svg").write_text(Path(BASE).read_text())
+    (folder / "origaknit.yaml").write_text(f"gauge: {GAUGE}\n")
+    result = run("compile", "patern/x.svg", "-o", "out", cwd=tmp_path)
+    assert result.exit_code == 1
+    assert result.output == "origaknit: error: patern/x.svg: no such file\n"
+    assert run("compile", "patterns/x.svg", "-o", "out", cwd=tmp_path).exit_code == 0
+
+
+def test_a_project_pattern_key_matching_no_file_is_a_warning(tmp_path):
+    folder = tmp_path / "patterns"
+    (folder / "fold").mkdir(parents=True)
+    (folder / "x.svg").write_text(Path(BASE).read_text())
+    (folder / "origaknit.yaml").write_text(
+        f"gauge: {GAUGE}\npatterns:\n  x.svg: {{width-mm: 120}}\n  y.svg: {{width-mm: 90}}\n"
+        "  'fold/*.fold': {fusible: false}\n  '*.svg': {fusible: true}\n")
+    result = run("compile", "patterns/x.svg", "-o", "out", "-f", "json", cwd=tmp_path)
+    assert result.exit_code == 0, result.output
+    warnings = [line for line in result.output.splitlines() if "matches no pattern file" in line]
+    assert [w.split("patterns: ")[1].split(" ")[0] for w in warnings] == ["'y.svg'",
+                                                                         "'fold/*.fold'"]
+    quiet = run("compile", "patterns/x.svg", "-o", "out", "-f", "json", "-q", cwd=tmp_path)
+    assert quiet.output == ""

@@ -197,16 +197,25 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
 
 
 def plan_jobs(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bool,
-              no_project: bool) -> list[Any]:
-    """Plan the jobs, checking every option that can be checked before compiling anything."""
+              no_project: bool, quiet: bool = False) -> list[Any]:
+    """Plan the jobs, checking every option that can be checked before compiling anything.
+
+    A pattern file that does not exist is left to its compile, which says "no such file":
+    a misspelt folder must not read as a missing gauge (its project file is not found)."""
     from ..errors import OrigaknitError
     from ..options import from_names
     from .batch import plan
+    from .project import project_warnings
 
     try:
         from_names({k: v for k, v in cli_settings.items() if v is not None})  # the flags alone
         jobs = plan(patterns, cli_settings, recursive=recursive, use_project=not no_project)
+        if not quiet and not no_project:
+            for line in project_warnings([job.source for job in jobs if job.source.exists()]):
+                click.echo(f"origaknit: warning: {line}", err=True)
         for job in jobs:
+            if not job.source.exists():
+                continue
             try:
                 job.options.check()
             except OrigaknitError as exc:

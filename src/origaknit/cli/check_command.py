@@ -75,7 +75,7 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
     default_inputs = not patterns
     if default_inputs:
         patterns, recursive = (".",), True
-    planned = plan_jobs(patterns, cli_settings, recursive, no_project)
+    planned = plan_jobs(patterns, cli_settings, recursive, no_project, quiet)
     golden = Path(golden_dir)
     if golden.exists() and not golden.is_dir():
         fail(usage(f"{golden_dir}: is a file, not a golden folder"))

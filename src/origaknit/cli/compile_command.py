@@ -44,7 +44,7 @@ def compile_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], rec
 
     quiet_and_verbose(quiet, verbose)
     check_output_dir(output_dir)
-    planned = plan_jobs(patterns, cli_settings, recursive, no_project)
+    planned = plan_jobs(patterns, cli_settings, recursive, no_project, quiet)
     if not quiet:
         for note in skipped_folders(patterns, recursive):
             click.echo(f"origaknit: note: {note}", err=True)

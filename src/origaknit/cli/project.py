@@ -74,6 +74,35 @@ def load_project(path: Path) -> ProjectFile:
     return ProjectFile(path, defaults, patterns)
 
 
+def unmatched_keys(project: ProjectFile) -> list[str]:
+    """The ``patterns:`` keys that match no pattern file below the project file's folder:
+    a misspelt name whose options would silently never apply."""
+    from ..io import PATTERN_FORMATS
+
+    literal = [key for key, _ in project.patterns if not set("*?[") & set(key)]
+    globs = [key for key, _ in project.patterns if set("*?[") & set(key)]
+    found = {key for key in literal if (project.folder / key).is_file()}
+    if globs:
+        files = [p.relative_to(project.folder).as_posix() for p in project.folder.rglob("*")
+                 if p.suffix.lower() in PATTERN_FORMATS and p.is_file()]
+        found |= {key for key in globs if any(glob_match(key, f) for f in files)}
+    return [key for key, _ in project.patterns if key not in found]
+
+
+def project_warnings(patterns: list[Path]) -> list[str]:
+    """One line per ``patterns:`` key, in the project files these patterns use, that matches
+    no file."""
+    lines = []
+    for path in dict.fromkeys(p for p in map(find_project, patterns) if p is not None):
+        try:
+            project = _project(path)
+        except OrigaknitError:
+            continue  # refused when the options are read
+        lines += [f"{path}: patterns: {quoted(clipped(key))} matches no pattern file (a "
+                  "misspelt name? its options apply to nothing)" for key in unmatched_keys(project)]
+    return lines
+
+
 def find_project(pattern: Path) -> Path | None:
     """The nearest ``origaknit.yaml`` in the pattern's folder or above."""
     folder = pattern.resolve().parent

@@ -233,3 +233,35 @@ def test_a_project_pattern_key_matching_no_file_is_a_warning(tmp_path):
                                                                          "'fold/*.fold'"]
     quiet = run("compile", "patterns/x.svg", "-o", "out", "-f", "json", "-q", cwd=tmp_path)
     assert quiet.output == ""
+
+
+def test_explain_prints_stitch_yarn_creases_and_rule():
+    result = run("explain", BASE, "31", "25", "-g", GAUGE)
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert lines[0] == "row 31, stitch 25: purl"
+    assert lines[1] == "  yarn: main yarn only"
+    assert lines[2] == "  crease: line#vertical (valley)"
+    assert lines[3].startswith("  creases meeting here: line#diagonal-1 (mountain)")
+    assert lines[4] == ("  rule: a vertical valley takes purl (stitches.vertical.V in the "
+                        "rule table)")
+    panel = run("explain", BASE, "2", "3", "-g", GAUGE).output
+    assert "crease: none; a panel cell" in panel
+
+
+def test_explain_on_a_chart_file_says_the_crease_is_unknown(tmp_path):
+    assert run("compile", BASE, "-g", GAUGE, "-o", str(tmp_path), "-f", "json").exit_code == 0
+    chart = str(tmp_path / "preliminary-base.chart.json")
+    result = run("explain", chart, "31", "25")
+    assert result.exit_code == 0
+    assert "row 31, stitch 25: purl" in result.output
+    assert "crease: unknown: a chart read back from its JSON file" in result.output
+    assert "panel" not in result.output
+    from origaknit.knit.chart import read_chart
+
+    text = read_chart(chart).explain(31, 25)
+    assert "panel" not in text and "unknown" in text
+    outside = run("explain", chart, "99", "1")
+    assert outside.exit_code == 2 and "outside the 48 x 62 chart" in outside.output
+    with_gauge = run("explain", chart, "1", "1", "-g", GAUGE)
+    assert with_gauge.exit_code == 2 and "applies to a pattern file" in with_gauge.output

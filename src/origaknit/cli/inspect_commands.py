@@ -9,7 +9,16 @@ from typing import Any
 import click
 
 from ..options import DEFAULT_CONVENTION, DEFAULT_MACHINE
-from .app import CONTEXT, compile_options, error, fail, main, quiet_and_verbose
+from .app import (
+    CONTEXT,
+    compile_options,
+    error,
+    fail,
+    main,
+    plan_jobs,
+    quiet_and_verbose,
+    usage,
+)
 
 
 @main.command("diff", context_settings=CONTEXT,
@@ -153,3 +162,50 @@ def config_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], recu
         where = f"project file {project}" if project else "no project file"
         click.echo(f"{job.source} ({where}):")
         click.echo(job.options.describe())
+
+
+@main.command("explain", context_settings=CONTEXT,
+              short_help="Say why one cell of a chart holds its stitch.")
+@click.argument("source", metavar="CHART.json|PATTERN")
+@click.argument("row", type=int)
+@click.argument("stitch", type=int)
+@compile_options
+def explain_command(source: str, row: int, stitch: int, cli_settings: dict[str, Any],
+                    recursive: bool, no_project: bool) -> None:
+    """Print the stitch, yarn, crease(s) and rule of the cell at ROW and STITCH (both from 1,
+    row 1 at the bottom, stitch 1 at the left, as the chart prints them).
+
+    SOURCE is a pattern file, compiled with the compile options (--gauge, or the project
+    file's), or a <stem>.chart.json, which records no creases: for it the crease is unknown.
+
+    Example: origaknit explain patterns/preliminary-base.svg 31 25 -g 3.2x4.1
+    """
+    from ..compiler import rules_for
+    from ..errors import OrigaknitError
+    from ..knit.chart import read_chart
+    from ..tools.explain import explain_cell
+    from .batch import compile_job, error_line
+
+    rules = None
+    if source.lower().endswith(".json"):
+        given = sorted(k for k, v in cli_settings.items() if v is not None)
+        if given or recursive:
+            fail(usage(f"--{(given or ['recursive'])[0]} applies to a pattern file, not to a "
+                       "chart file (its chart is compiled already)"))
+        try:
+            chart = read_chart(source)
+        except OrigaknitError as exc:
+            fail(exc)
+    else:
+        (job,) = plan_jobs((source,), cli_settings, recursive, no_project) or (None,)
+        try:
+            chart = compile_job(job)
+            rules = rules_for(job.options)
+        except OrigaknitError as exc:
+            error(error_line(job, exc))
+            sys.exit(exc.exit_status)
+    try:
+        lines = explain_cell(chart, row, stitch, rules)
+    except IndexError as exc:
+        fail(usage(f"{source}: {exc}"))
+    click.echo("\n".join(lines))

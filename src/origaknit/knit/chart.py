@@ -164,6 +164,22 @@ class Chart:
                                          j.end[1] * ch, "J", j.source) for j in self.joins])
         return tuple((self.joins[a], self.joins[b]) for a, b in pairs)
 
+    def creases_at(self, row: int, stitch: int) -> tuple[int, list[int]]:
+        """The crease credited with cell (row, stitch), both from 1 (-1: none, a panel), and
+        every crease that claimed the cell, sorted (indices into ``crease_sources``)."""
+        if self.crease_index is None:
+            return -1, []
+        index = int(self.crease_index[row - 1, stitch - 1])
+        if index < 0:
+            return -1, []
+        met = [index]
+        if self.crease_cells is not None:
+            keys, ids = self.crease_cells
+            key = (row - 1) * self.width + stitch - 1
+            lo, hi = np.searchsorted(keys, [key, key + 1])
+            met = sorted(set(ids[lo:hi].tolist()) | {index})
+        return index, met
+
     def explain(self, row: int, stitch: int) -> str:
         """Why cell (row, stitch), both counted from 1, holds its stitch."""
         if not (1 <= row <= self.height and 1 <= stitch <= self.width):
@@ -171,17 +187,14 @@ class Chart:
                              f"{self.height} chart")
         code = str(self.stitches[row - 1, stitch - 1])
         text = f"row {row}, stitch {stitch}: {stitch_name(code)}"
+        if code == NO_STITCH:
+            return text
         if self.crease_index is None:
-            return f"{text}, panel"
-        index = int(self.crease_index[row - 1, stitch - 1])
+            return (f"{text}; which crease made it is unknown: a chart read back from JSON "
+                    "does not record its creases (explain the pattern file instead)")
+        index, met = self.creases_at(row, stitch)
         if index < 0:
             return f"{text}, panel"
-        met = [index]
-        if self.crease_cells is not None:
-            keys, ids = self.crease_cells
-            key = (row - 1) * self.width + stitch - 1
-            lo, hi = np.searchsorted(keys, [key, key + 1])
-            met = sorted(set(ids[lo:hi].tolist()) | {index})
         names = [self.crease_sources[i] for i in met]
         if code == KNIT and len(met) > 1:
             return (f"{text}, where {', '.join(names[:-1])} and {names[-1]} meet (left knit by "

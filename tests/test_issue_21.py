@@ -265,3 +265,30 @@ def test_explain_on_a_chart_file_says_the_crease_is_unknown(tmp_path):
     assert outside.exit_code == 2 and "outside the 48 x 62 chart" in outside.output
     with_gauge = run("explain", chart, "1", "1", "-g", GAUGE)
     assert with_gauge.exit_code == 2 and "applies to a pattern file" in with_gauge.output
+
+
+CORPUS = Path(__file__).resolve().parent / "corpus"
+
+
+def test_info_describes_a_file_of_unknown_colours_and_names_the_convention():
+    result = run("info", str(CORPUS / "origaknit" / "rabbit-ear-export.svg"))
+    assert result.exit_code == 0, result.output
+    assert "  format: SVG, convention rabbit-ear" in result.output
+    assert "compile refuses it with convention origaknit: unknown stroke colour(s)" in \
+        result.output
+    assert "  reads with --convention rabbit-ear (described above)" in result.output
+    assert "creases: 4 border" in result.output
+
+
+def test_info_describes_an_inner_cut_and_the_convention_without_it():
+    import json
+
+    path = str(CORPUS / "flat-folder" / "triangle_pleats_unassigned.svg")
+    result = run("info", path, "--convention", "origami-simulator")
+    assert result.exit_code == 0, result.output
+    assert "creases: 3 border, 9 cut" in result.output
+    assert "compile refuses it with convention origami-simulator: cut (C) inside the sheet" in \
+        result.output
+    assert result.output.rstrip().endswith("reads with --convention flat-folder")
+    (doc,) = json.loads(run("info", path, "--json").output)
+    assert doc["refused"]["fix"] == "--convention flat-folder"

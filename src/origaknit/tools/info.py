@@ -13,6 +13,7 @@ from ..machine.profile import load_machine
 from ..options import DEFAULT_CONVENTION, DEFAULT_MACHINE
 from ..pattern.cleanup import clean
 from ..pattern.geometry import classify
+from ..errors import OrigaknitError, PatternError
 from ..pattern.model import ASSIGNMENT_NAMES
 
 
@@ -24,7 +25,18 @@ def describe(path: str | Path, *, convention: str = DEFAULT_CONVENTION, gauge: s
     from ..pattern.sizing import sized
 
     path = Path(path)
-    pattern = read_pattern(path, convention=convention)
+    try:
+        pattern = read_pattern(path, convention=convention)
+    except PatternError as exc:
+        # what compile refuses, info still describes: as another convention reads it
+        other = _readable_with(path, convention)
+        if other is None:
+            raise
+        info = describe(path, convention=other, gauge=gauge, width_mm=width_mm, scale=scale,
+                        machine=machine)
+        info["refused"] = {"convention": convention, "reason": exc.message,
+                           "fix": f"--convention {other}"}
+        return info
     cleaned, report = clean(pattern)
     info: dict[str, Any] = {
         "file": str(path),
@@ -50,7 +62,13 @@ def describe(path: str | Path, *, convention: str = DEFAULT_CONVENTION, gauge: s
     info["cleanup"] = list(report.lines())
     warnings = list(pattern.warnings)
     if pattern.physical or width_mm or scale:
-        _, sheet = sized(cleaned, width_mm, scale)
+        try:
+            _, sheet = sized(cleaned, width_mm, scale)
+        except PatternError as exc:  # an inner cut, no area: say so, and what would read it
+            info["refused"] = {"convention": info["convention"], "reason": exc.message,
+                               "fix": _sheet_fix(path, convention, width_mm, scale)}
+            info["warnings"] = list(dict.fromkeys(warnings))
+            return info
         info["sheet_mm"] = {"width": round(sheet.width_mm, 3), "height": round(sheet.height_mm, 3),
                             "rectangular": sheet.rectangular}
         warnings += list(sheet.warnings)
@@ -65,6 +83,48 @@ def describe(path: str | Path, *, convention: str = DEFAULT_CONVENTION, gauge: s
                              "needles": bed.needles}
     info["warnings"] = list(dict.fromkeys(warnings))
     return info
+
+
+def _readable_with(path: Path, refused: str) -> str | None:
+    """The shipped convention that reads an SVG the ``refused`` one cannot (unknown colours)
+    into the most mountains and valleys, or None."""
+    return _best_convention(path, refused, lambda pattern: pattern)
+
+
+def _sheet_fix(path: Path, convention: str, width_mm: float | None,
+               scale: float | None) -> str:
+    """What would give the pattern a sheet: another convention's reading of its colours (a
+    cut in one is a plain crease in another), or nothing."""
+    from ..pattern.sizing import sized
+
+    def size(pattern: Any) -> Any:
+        return sized(clean(pattern)[0], width_mm, scale)[0]
+
+    best = _best_convention(path, convention, size)
+    return f"--convention {best}" if best else ""
+
+
+def _best_convention(path: Path, refused: str, accept: Any) -> str | None:
+    """Among the other shipped conventions, the one whose reading of the SVG ``accept``
+    takes (it raises otherwise) with the most mountains and valleys; ties by name. ``print``
+    (line styles, not colours) reads nearly anything, so it comes only when no colour
+    convention does."""
+    from ..io import read_pattern
+    from ..io.colors import known_conventions
+
+    if path.suffix.lower() != ".svg":
+        return None
+    found = []
+    for name in known_conventions():
+        if name == refused:
+            continue
+        try:
+            pattern = accept(read_pattern(path, convention=name))
+        except OrigaknitError:
+            continue
+        folds = sum(1 for c in pattern.creases if c.assignment in ("M", "V"))
+        found.append((name == "print", -folds, name))
+    return min(found)[2] if found else None
 
 
 def _format(path: Path) -> str:
@@ -105,6 +165,15 @@ def format_info(info: dict[str, Any]) -> str:
         lines.append(f"  chart at {c['gauge']}: {c['stitches']} stitches x {c['rows']} rows "
                      f"({c['width_cm']:.1f} x {c['height_cm']:.1f} cm), {fit} of the "
                      f"{c['machine']}")
+    refused = info.get("refused")
+    if refused:
+        fix = refused["fix"]
+        convention = refused["convention"]
+        lines.append(f"  compile refuses it{f' with convention {convention}' if convention else ''}"
+                     f": {refused['reason']}")
+        if fix:
+            lines.append(f"  reads with {fix}" + (" (described above)"
+                                                   if "sheet_mm" in info else ""))
     for warning in info["warnings"]:
         lines.append(f"  warning: {warning}")
     return "\n".join(lines)

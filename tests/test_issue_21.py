@@ -292,3 +292,43 @@ def test_info_describes_an_inner_cut_and_the_convention_without_it():
     assert result.output.rstrip().endswith("reads with --convention flat-folder")
     (doc,) = json.loads(run("info", path, "--json").output)
     assert doc["refused"]["fix"] == "--convention flat-folder"
+
+
+@pytest.fixture
+def project_tree(tmp_path: Path) -> Path:
+    """A repository with patterns/ (one subfolder) and goldens made by
+    ``check golden patterns -r``."""
+    (tmp_path / "patterns" / "fold").mkdir(parents=True)
+    for name in ("preliminary-base.svg", "slash-valley.svg"):
+        (tmp_path / "patterns" / name).write_text((PATTERNS / name).read_text())
+    (tmp_path / "patterns" / "fold" / "slash-valley.fold").write_text(
+        (PATTERNS / "fold" / "slash-valley.fold").read_text())
+    made = run("check", "golden", "patterns", "-r", "-g", GAUGE, "--update", cwd=tmp_path)
+    assert made.exit_code == 0, made.output
+    return tmp_path
+
+
+def test_check_where_no_golden_matches_says_what_they_look_made_from(project_tree):
+    result = run("check", "golden", "-g", GAUGE, cwd=project_tree)
+    assert result.exit_code == 1
+    assert ("the goldens look made from `check golden patterns -r` (the same patterns, "
+            "checked from another folder)") in result.output
+    inside = run("check", "../golden", "-g", GAUGE, cwd=project_tree / "patterns")
+    assert "the goldens look made from `check golden patterns -r`" not in inside.output
+    assert run("check", "golden", "patterns", "-r", "-g", GAUGE,
+               cwd=project_tree).output.endswith("check: 3 same\n")
+
+
+def test_prune_refuses_to_remove_every_golden_without_force(project_tree):
+    golden = project_tree / "golden"
+    before = sorted(p.relative_to(golden).as_posix() for p in golden.rglob("*.chart.json"))
+    result = run("check", "golden", "-g", GAUGE, "--update", "--prune", cwd=project_tree)
+    assert result.exit_code == 2
+    assert "--prune would remove every golden in golden (3)" in result.output
+    assert "`check golden patterns -r`" in result.output and "--force" in result.output
+    assert sorted(p.relative_to(golden).as_posix() for p in golden.rglob("*.chart.json")) == \
+        before
+    forced = run("check", "golden", "-g", GAUGE, "--update", "--prune", "--force",
+                 cwd=project_tree)
+    assert forced.exit_code == 0 and "removed" in forced.output
+    assert run("check", "golden", "-g", GAUGE, "--force", cwd=project_tree).exit_code == 2

@@ -33,6 +33,9 @@ from .app import (
               help="Write the golden charts from this compile (new and changed ones).")
 @click.option("--prune", is_flag=True,
               help="With --update: delete goldens check wrote that no pattern makes any more.")
+@click.option("--force", is_flag=True,
+              help="With --update --prune: remove goldens even when that is every golden of "
+                   "the folder.")
 @click.option("--dry-run", is_flag=True,
               help="With --update: report what would be written and deleted; change nothing.")
 @click.option("-j", "--jobs", type=int, metavar="N", help="Worker processes [default: CPUs].")
@@ -40,7 +43,7 @@ from .app import (
 @timeout_option
 def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict[str, Any],
                   recursive: bool, no_project: bool, output_dir: str | None, update: bool,
-                  prune: bool, dry_run: bool, jobs: int | None, quiet: bool,
+                  prune: bool, force: bool, dry_run: bool, jobs: int | None, quiet: bool,
                   timeout: float | None) -> None:
     """Compile PATTERNS (default: this folder, recursively, leaving GOLDEN_DIR out) and
     compare the charts with the goldens in GOLDEN_DIR.
@@ -63,6 +66,7 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
         check_layout,
         extra_goldens,
         golden_key,
+        made_from_hint,
         read_manifest,
         write_gitignore,
         write_manifest,
@@ -72,6 +76,8 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
         fail(usage("--prune goes with --update"))
     if dry_run and not update:
         fail(usage("--dry-run goes with --update"))
+    if force and not prune:
+        fail(usage("--force goes with --update --prune"))
     default_inputs = not patterns
     if default_inputs:
         patterns, recursive = (".",), True
@@ -85,6 +91,16 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
         check_layout(golden, patterns, planned, output_dir, default_inputs=default_inputs)
     except OrigaknitError as exc:
         fail(exc)
+    elsewhere = made_from_hint(golden, planned)
+    folders = any(Path(p).is_dir() for p in patterns)
+    if update and prune and not force and not dry_run and folders:
+        doomed = extra_goldens(golden, planned, recursive=recursive)
+        if doomed and set(doomed) >= set(read_manifest(golden)) & set(
+                key for key in read_manifest(golden) if (golden / key).is_file()):
+            fail(usage(f"--prune would remove every golden in {golden_dir} ({len(doomed)}), "
+                       "as no pattern checked here makes any of them"
+                       + (f"; {elsewhere}" if elsewhere else "")
+                       + "; give --force if you mean it"))
     progress = Progress([str(job.source) for job in planned], not quiet)
     tally: dict[str, int] = {}
     kept: set[str] = set()
@@ -113,7 +129,6 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
                 tally[STRICT_FAILURE] = tally.get(STRICT_FAILURE, 0) + 1
         progress.show()
     progress.clear()
-    folders = any(Path(p).is_dir() for p in patterns)
     extras = extra_goldens(golden, planned, recursive=recursive) if folders else []
     removed = _prune(golden, extras, dry_run) if update and prune else []
     for key in extras:
@@ -134,6 +149,8 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
             write_gitignore(golden)
         except OrigaknitError as exc:
             fail(exc)
+    if elsewhere:
+        click.echo(f"check: no golden here is the golden of a pattern checked; {elsewhere}")
     order = UPDATE_ORDER + ("extra golden",) if update else CHECK_ORDER
     summary = ", ".join(f"{tally[k]} {k}" for k in order if tally.get(k)) or "nothing checked"
     click.echo(f"check: {summary}" + (" (dry run: nothing written or removed)"

@@ -240,3 +240,49 @@ def check_layout(golden_dir: Path, inputs: Iterable[str], jobs: list[Job],
         if _inside(out, golden) or _inside(golden, out):
             raise UsageError(f"-o {output_dir} overlaps the golden folder {name}: put diff "
                              "pictures in a folder of their own")
+
+
+def golden_keys_found(golden_dir: Path) -> set[str]:
+    """Every golden in the folder: those the manifest lists and the ``.chart.json`` files."""
+    found = {key for key in read_manifest(golden_dir) if (golden_dir / key).is_file()}
+    if golden_dir.is_dir():
+        found |= {p.relative_to(golden_dir).as_posix()
+                  for p in golden_dir.rglob(f"*{GOLDEN_SUFFIX}") if p.is_file()}
+    return found
+
+
+def made_from(golden_dir: Path, jobs: list[Job]) -> Path | None:
+    """When goldens exist but none is a pattern's golden here, the folder (resolved) they
+    look made from: the patterns' files and the goldens' paths agree below it (goldens made
+    with ``check golden patterns`` and checked from the folder above, say). None otherwise."""
+    found = golden_keys_found(golden_dir)
+    if not found or not jobs or any(golden_key(job) in found for job in jobs):
+        return None
+    by_name: dict[str, list[PurePosixPath]] = {}
+    for key in found:
+        by_name.setdefault(PurePosixPath(key).name, []).append(PurePosixPath(key))
+    votes: dict[Path, int] = {}
+    for job in jobs:
+        above = job.source.resolve().parent.parts
+        for key in by_name.get(f"{job.stem}{GOLDEN_SUFFIX}", ()):
+            folders = key.parts[:-1]
+            if len(folders) < len(above) and above[len(above) - len(folders):] == folders:
+                root = Path(*above[:len(above) - len(folders)])
+                votes[root] = votes.get(root, 0) + 1
+    if not votes:
+        return None
+    return max(sorted(votes), key=lambda root: votes[root])
+
+
+def made_from_hint(golden_dir: Path, jobs: list[Job]) -> str:
+    """`` the goldens look made from `check GOLDEN ROOT`...`` (or "" when no folder fits)."""
+    root = made_from(golden_dir, jobs)
+    if root is None:
+        return ""
+    nested = " -r" if any("/" in key for key in golden_keys_found(golden_dir)) else ""
+    golden = golden_dir.resolve()
+    if _inside(golden, root):  # the goldens' folder is inside the patterns' folder
+        return (f"the goldens look made from `check {os.path.relpath(golden, root)}` run in "
+                f"{os.path.relpath(root)} (the same patterns, checked from another folder)")
+    return (f"the goldens look made from `check {golden_dir} {os.path.relpath(root)}{nested}`"
+            " (the same patterns, checked from another folder)")

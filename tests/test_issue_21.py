@@ -332,3 +332,13 @@ def test_prune_refuses_to_remove_every_golden_without_force(project_tree):
                  cwd=project_tree)
     assert forced.exit_code == 0 and "removed" in forced.output
     assert run("check", "golden", "-g", GAUGE, "--force", cwd=project_tree).exit_code == 2
+
+
+def test_the_curve_warning_says_what_is_knitted():
+    from origaknit.io import read_pattern
+
+    pattern = read_pattern(CORPUS / "origami-simulator" / "wavy_pleats.svg",
+                           convention="origami-simulator")
+    (warning,) = [w for w in pattern.warnings if "curves flattened" in w]
+    assert "each piece is knitted as a straight stitch line" in warning
+    assert "cannot be knitted" not in warning

@@ -615,8 +615,8 @@ def parse_svg(data: bytes, *, name: str = "pattern.svg",
     if ctx.curved:
         ctx.warnings.append(
             f"{len(ctx.curved)} element(s) with curves flattened into straight pieces within "
-            f"{CURVE_TOLERANCE_MM} mm (curved creases cannot be knitted as straight stitch "
-            f"lines): {listed(ctx.curved)}")
+            f"{CURVE_TOLERANCE_MM} mm: each piece is knitted as a straight stitch line, so a "
+            f"curved crease follows its curve in short straight steps: {listed(ctx.curved)}")
     _drop_guides(ctx)
     if ctx.conflicts:
         ctx.warnings.append(_conflict_warning(ctx))

@@ -342,3 +342,34 @@ def test_the_curve_warning_says_what_is_knitted():
     (warning,) = [w for w in pattern.warnings if "curves flattened" in w]
     assert "each piece is knitted as a straight stitch line" in warning
     assert "cannot be knitted" not in warning
+
+
+def test_a_plain_diff_picture_names_charts_a_and_b_not_a_golden(tmp_path, monkeypatch):
+    import origaknit.emit.diff_png as diff_png
+
+    for name in ("slash-valley", "slash-mountain"):
+        assert run("compile", str(PATTERNS / f"{name}.svg"), "-g", GAUGE, "-o", str(tmp_path),
+                   "-f", "json").exit_code == 0
+    seen = []
+    real = diff_png.render_diff_png
+
+    def spy(diff, names=("A", "B")):
+        seen.append(diff_png.titles(diff, names))
+        return real(diff, names)
+
+    monkeypatch.setattr(diff_png, "render_diff_png", spy)
+    result = run("diff", str(tmp_path / "slash-valley.chart.json"),
+                 str(tmp_path / "slash-mountain.chart.json"), "--png", str(tmp_path / "d.png"))
+    assert result.exit_code == 1 and (tmp_path / "d.png").is_file()
+    ((a, b),) = seen
+    assert a.startswith("A (slash-valley.chart.json): ") and "golden" not in a + b
+    assert b.startswith("B (slash-mountain.chart.json): ")
+    assert diff_png.GOLDEN_NAMES[0] == "was (the golden chart)"
+
+
+def test_a_run_that_writes_no_file_says_wrote_nothing(tmp_path):
+    result = run("compile", str(PATTERNS / "vertical-valley.svg"), "-g", GAUGE, "-f", "needles",
+                 "-o", str(tmp_path))
+    assert result.exit_code == 1
+    assert "  wrote nothing\n" in result.output
+    assert not re.search(r"wrote\s*$", result.output, re.M)

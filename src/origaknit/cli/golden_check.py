@@ -116,12 +116,12 @@ class CheckWork:
         if self.output_dir is None:
             report += "\n  (check -o DIR draws the changed cells in DIR/<stem>.diff.png)"
         else:
-            from ..emit.diff_png import render_diff_png
+            from ..emit.diff_png import GOLDEN_NAMES, render_diff_png
             from ..io.atomic import write_bytes
 
             picture = Path(self.output_dir) / job.subdir / f"{job.stem}.diff.png"
             try:
-                write_bytes(picture, render_diff_png(diff))
+                write_bytes(picture, render_diff_png(diff, GOLDEN_NAMES))
                 report += f"\n  changed cells drawn in {picture}"
             except OrigaknitError as exc:
                 report += f"\n  (no diff picture: {exc})"

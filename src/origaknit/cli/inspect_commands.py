@@ -45,10 +45,19 @@ def diff_command(was: str, now: str, png_path: str | None) -> None:
         from ..io.atomic import write_bytes
 
         try:
-            write_bytes(png_path, render_diff_png(diff))
+            write_bytes(png_path, render_diff_png(diff, diff_names(was, now)))
         except OrigaknitError as exc:
             fail(exc)
     sys.exit(1)
+
+
+def diff_names(was: str, now: str) -> tuple[str, str]:
+    """The diff picture's panel names for two chart files: ``A (x.chart.json)``."""
+    from pathlib import Path
+
+    from ..errors import clipped
+
+    return (f"A ({clipped(Path(was).name, 60)})", f"B ({clipped(Path(now).name, 60)})")
 
 
 def _pattern_options(command: Callable[..., Any]) -> Callable[..., Any]:

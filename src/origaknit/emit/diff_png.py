@@ -1,5 +1,6 @@
-"""The changes between two charts as a picture: the golden chart (was) and the current one
-(now) side by side, changed cells outlined in both and the rest faded.
+"""The changes between two charts as a picture: chart A (in a check, the golden chart: was)
+and chart B (the current one: now) side by side, changed cells outlined in both and the rest
+faded.
 
 The outline follows the edge of each changed region, and a tuck or twist unit with any cell
 changed is outlined whole, so the outline never cuts through a 2-cell symbol.
@@ -20,21 +21,32 @@ OUTLINE = (230, 0, 200)
 FADE = 0.65
 
 
-def render_diff_png(diff: ChartDiff) -> bytes:
-    """``was`` and ``now`` side by side, changed units outlined in magenta in both."""
+#: The panels' names in a check, where chart A is the golden one.
+GOLDEN_NAMES = ("was (the golden chart)", "now")
+
+
+def titles(diff: ChartDiff, names: tuple[str, str]) -> tuple[str, str]:
+    """The two panels' titles: each chart's name and the count of changed cells."""
+    count = int(diff.changed.sum())
+    cells = f"{count} cell{'s' if count != 1 else ''}"
+    return (f"{names[0]}: {cells} changed",
+            f"{names[1]}: {cells} changed, outlined; the rest faded")
+
+
+def render_diff_png(diff: ChartDiff, names: tuple[str, str] = ("A", "B")) -> bytes:
+    """Charts A (``was``) and B (``now``) side by side, changed units outlined in magenta in
+    both; ``names`` title the panels (:data:`GOLDEN_NAMES` in a check)."""
     from PIL import Image, ImageDraw
 
     from ..emit.png import INK, PAPER, font
 
-    count = int(diff.changed.sum())
-    cells = f"{count} cell{'s' if count != 1 else ''}"
+    was_title, now_title = titles(diff, names)
     now_mask = _whole_units(diff.now, diff.changed)
     was_changed = np.ones((diff.was.height, diff.was.width), dtype=bool)
     h, w = min(diff.was.height, diff.now.height), min(diff.was.width, diff.now.width)
     was_changed[:h, :w] = diff.changed[:h, :w]
     was_mask = _whole_units(diff.was, was_changed)
-    panels = [_panel(diff.was, was_mask, f"was (the golden chart): {cells} changed"),
-              _panel(diff.now, now_mask, f"now: {cells} changed, outlined; the rest faded")]
+    panels = [_panel(diff.was, was_mask, was_title), _panel(diff.now, now_mask, now_title)]
     gap, key_h, pad = 24, 40, 12
     width = sum(p.width for p in panels) + gap
     height = max(p.height for p in panels) + key_h

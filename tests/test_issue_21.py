@@ -373,3 +373,20 @@ def test_a_run_that_writes_no_file_says_wrote_nothing(tmp_path):
     assert result.exit_code == 1
     assert "  wrote nothing\n" in result.output
     assert not re.search(r"wrote\s*$", result.output, re.M)
+
+
+@pytest.mark.parametrize("args, hint", [
+    (["-f", "instrucions"], "unknown format instrucions (did you mean 'instructions'?)"),
+    (["--convention", "rabit-ear"], "(did you mean 'rabbit-ear'?)"),
+    (["--machine", "sk480"], "unknown machine 'sk480' (did you mean 'sk840'?)"),
+    (["--vbed", "kniterat", "-f", "knitout"], "(did you mean 'kniterate'?)"),
+])
+def test_misspelt_names_say_did_you_mean(args, hint, tmp_path):
+    result = run("compile", BASE, "-g", GAUGE, "-o", str(tmp_path), *args)
+    assert result.exit_code == 2 and hint in result.output
+    assert result.output.count("\n") == 1
+
+
+def test_a_name_close_to_nothing_gets_no_guess():
+    result = run("compile", BASE, "-g", GAUGE, "--machine", "brother")
+    assert result.exit_code == 2 and "did you mean" not in result.output

@@ -23,6 +23,16 @@ def quoted(value: object, limit: int = ITEM_CHARS) -> str:
     return clipped(repr(value), limit)
 
 
+def did_you_mean(name: object, known: list[str] | tuple[str, ...]) -> str:
+    """`` (did you mean 'kniterate'?)`` for a misspelt name close to a known one, else ""."""
+    import difflib
+
+    if not isinstance(name, str):
+        return ""
+    close = difflib.get_close_matches(name.lower(), list(known), n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
 def listed(items: list[str], limit: int = 5, sep: str = ", ", last: str = " and ",
            total: int | None = None) -> str:
     """``a, b, c, d, e and 3 more``: the first items of a long list, for a one-line message.

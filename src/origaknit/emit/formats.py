@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from ..errors import UsageError
+from ..errors import UsageError, did_you_mean
 
 #: format name -> file suffix after the stem
 SUFFIXES: dict[str, str] = {
@@ -48,7 +48,8 @@ def parse_formats(text: str | Iterable[str]) -> tuple[str, ...]:
     names = [item.strip().lower() for item in items if item.strip()]
     unknown = [n for n in names if n not in SUFFIXES]
     if unknown or not names:
-        raise UsageError(f"unknown format {', '.join(unknown) or '(none)'}; choose from "
+        hint = did_you_mean(unknown[0], public_formats()) if len(unknown) == 1 else ""
+        raise UsageError(f"unknown format {', '.join(unknown) or '(none)'}{hint}; choose from "
                          f"{', '.join(public_formats())}")
     expanded = [m for n in names for m in (n, *COMPANIONS.get(n, ()))]
     return tuple(dict.fromkeys(expanded))

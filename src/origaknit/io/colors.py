@@ -15,7 +15,7 @@ from functools import cache, lru_cache
 from pathlib import Path
 from typing import Any
 
-from ..errors import UsageError, quoted
+from ..errors import UsageError, did_you_mean, quoted
 from ..pattern.model import ASSIGNMENTS
 from .yaml_files import file_version, read_mapping, read_shipped
 
@@ -172,7 +172,8 @@ def _builtin(name: str) -> Convention:
     table = _builtin_table()
     if name not in table:
         raise UsageError(
-            f"unknown convention {quoted(name)}; known: {', '.join(sorted(table))} "
+            f"unknown convention {quoted(name)}{did_you_mean(name, sorted(table))}; known: "
+            f"{', '.join(sorted(table))} "
             "(or a colour map .yaml file)"
         )
     return _build(name, table[name], where=f"convention {name}")

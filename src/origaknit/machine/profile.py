@@ -10,7 +10,7 @@ from functools import cache, cached_property
 from pathlib import Path
 from typing import Any
 
-from ..errors import OrigaknitError, UsageError, clipped, quoted
+from ..errors import OrigaknitError, UsageError, clipped, did_you_mean, quoted
 from ..io.yaml_files import read_shipped, read_yaml, shipped_names
 
 #: Methods every profile must describe (the plan refers to them by name).
@@ -302,7 +302,8 @@ def _profile_data(key: str, depth: int) -> dict[str, Any]:
     elif key in known_machines():
         data = read_shipped(f"machines/{key}")
     else:
-        raise UsageError(f"unknown machine {quoted(key)}; known: "
+        raise UsageError(f"unknown machine {quoted(key)}{did_you_mean(key, known_machines())}"
+                         "; known: "
                          f"{', '.join(known_machines())} (or a profile .yaml file)")
     if not isinstance(data, dict):
         raise OrigaknitError("a machine profile must be a YAML mapping (name, needles, ...)",

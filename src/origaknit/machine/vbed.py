@@ -12,7 +12,7 @@ from dataclasses import dataclass, replace
 from functools import cache, lru_cache
 from typing import Any
 
-from ..errors import FitError, OrigaknitError, UsageError
+from ..errors import FitError, OrigaknitError, UsageError, did_you_mean
 from ..io.yaml_files import file_version, read_mapping, read_shipped, shipped_names
 
 FUSIBLE_METHODS = ("plating", "intarsia")
@@ -81,7 +81,8 @@ def load_vbed(key: str = "kniterate") -> VBed:
     if key.endswith((".yaml", ".yml")):
         return _load_file(key, *file_version(key))
     if key not in known_vbeds():
-        raise UsageError(f"unknown v-bed {key!r}; known: {', '.join(known_vbeds())} "
+        raise UsageError(f"unknown v-bed {key!r}{did_you_mean(key, known_vbeds())}; known: "
+                         f"{', '.join(known_vbeds())} "
                          "(or a profile .yaml file)")
     return _load_shipped(key)
 

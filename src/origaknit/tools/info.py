@@ -6,6 +6,7 @@ from collections import Counter
 from pathlib import Path
 from typing import Any
 
+from ..errors import OrigaknitError, PatternError
 from ..knit.gauge import Gauge
 from ..knit.grid import Grid
 from ..knit.rules import load_rules
@@ -13,7 +14,6 @@ from ..machine.profile import load_machine
 from ..options import DEFAULT_CONVENTION, DEFAULT_MACHINE
 from ..pattern.cleanup import clean
 from ..pattern.geometry import classify
-from ..errors import OrigaknitError, PatternError
 from ..pattern.model import ASSIGNMENT_NAMES
 
 

@@ -390,3 +390,30 @@ def test_misspelt_names_say_did_you_mean(args, hint, tmp_path):
 def test_a_name_close_to_nothing_gets_no_guess():
     result = run("compile", BASE, "-g", GAUGE, "--machine", "brother")
     assert result.exit_code == 2 and "did you mean" not in result.output
+
+
+def _commands(group, path=()):
+    import click
+
+    for name, command in sorted(group.commands.items()):
+        if isinstance(command, click.Group):
+            yield from _commands(command, (*path, name))
+        else:
+            yield (*path, name), command
+
+
+def test_every_option_of_every_command_has_help_text():
+    import click
+
+    missing = [f"{' '.join(path)} {'/'.join(p.opts)}"
+               for path, command in _commands(main) for p in command.params
+               if isinstance(p, click.Option) and not p.hidden and not (p.help or "").strip()]
+    assert missing == []
+    assert len(list(_commands(main))) >= 10
+
+
+@pytest.mark.parametrize("option", [["--orient", "90"], ["--flip"], ["-f", "json"]])
+def test_orient_refuses_the_options_it_would_ignore(option):
+    result = run("orient", BASE, "-g", GAUGE, *option)
+    assert result.exit_code == 2
+    assert "is not an orient option" in result.output and result.output.count("\n") == 1

@@ -10,7 +10,7 @@ from typing import Any
 
 import click
 
-from .app import CONTEXT, compile_options, error, main, plan_jobs
+from .app import CONTEXT, compile_options, error, fail, main, plan_jobs, usage
 
 
 def _each(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bool,
@@ -78,6 +78,15 @@ def orient_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], recu
     from ..compiler import read_source
     from ..options import CompileOptions
     from ..tools.orient import rank
+
+    # the command line's own --orient, --flip and -f would be ignored: refuse them (a
+    # project file's stay defaults for compile, and are not the user's words here)
+    for name, why in (("orient", "orient ranks all eight ways; compile with --orient best "
+                                 "(or the options it prints) to knit one"),
+                      ("flip", "orient ranks both faces; compile with --flip to knit one"),
+                      ("format", "orient writes no files; compile with -f to write them")):
+        if cli_settings.get(name) is not None:
+            fail(usage(f"--{name} is not an orient option: {why}"))
 
     def work(job: Any) -> Any:
         # every orientation is ranked, whatever --orient and --flip say

@@ -68,7 +68,8 @@ def _pattern_options(command: Callable[..., Any]) -> Callable[..., Any]:
         click.option("--scale", type=float, metavar="FACTOR", help="Multiply every length."),
         click.option("--convention", default=DEFAULT_CONVENTION, show_default=True,
                      metavar="NAME", help="SVG colour convention."),
-        click.option("--machine", default=DEFAULT_MACHINE, show_default=True, metavar="NAME"),
+        click.option("--machine", default=DEFAULT_MACHINE, show_default=True, metavar="NAME",
+                     help="Machine profile whose needles the chart must fit (with --gauge)."),
         click.option("--json", "as_json", is_flag=True, help="Machine-readable output."),
     ]):
         command = option(command)

@@ -12,8 +12,10 @@ from .app import CONTEXT, fail, main
 
 @main.command("swatch", context_settings=CONTEXT,
               short_help="Write the plans of the gauge swatches (and the paper's samples).")
-@click.option("-o", "--output-dir", default=".", show_default=True, metavar="DIR")
-@click.option("--machine", default=DEFAULT_MACHINE, show_default=True, metavar="NAME")
+@click.option("-o", "--output-dir", default=".", show_default=True, metavar="DIR",
+              help="Folder for the swatches' instructions and plans.")
+@click.option("--machine", default=DEFAULT_MACHINE, show_default=True, metavar="NAME",
+              help="Machine profile: sk840, sk840-noribber, sk280 or a .yaml file.")
 @click.option("--tension", metavar="DIAL",
               help="The Stitch Dial you knit the panel swatch at (the one swatch with --yarn "
                    "main): compile with it.")
@@ -93,8 +95,10 @@ def swatch_command(output_dir: str, machine: str, tension: str | None,
               help="Stitches counted across the measured width.")
 @click.option("--rows", type=float, required=True, metavar="N",
               help="Rows counted up the measured height.")
-@click.option("--width-cm", type=float, required=True, metavar="CM")
-@click.option("--height-cm", type=float, required=True, metavar="CM")
+@click.option("--width-cm", type=float, required=True, metavar="CM",
+              help="Measured width of those stitches, relaxed.")
+@click.option("--height-cm", type=float, required=True, metavar="CM",
+              help="Measured height of those rows, relaxed.")
 @click.option("--tension", metavar="DIAL", help="The Stitch Dial the swatch was knitted at.")
 def gauge_command(stitches: float, rows: float, width_cm: float, height_cm: float,
                   tension: str | None) -> None:

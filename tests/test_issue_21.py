@@ -417,3 +417,15 @@ def test_orient_refuses_the_options_it_would_ignore(option):
     result = run("orient", BASE, "-g", GAUGE, *option)
     assert result.exit_code == 2
     assert "is not an orient option" in result.output and result.output.count("\n") == 1
+
+
+def test_shell_completion_as_the_readme_documents_it():
+    readme = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    assert 'eval "$(_ORIGAKNIT_COMPLETE=bash_source origaknit)"' in readme
+    script = CliRunner().invoke(main, [], prog_name="origaknit",
+                                env={"_ORIGAKNIT_COMPLETE": "bash_source"})
+    assert script.exit_code == 0 and "_origaknit_completion()" in script.output
+    words = CliRunner().invoke(main, [], prog_name="origaknit",
+                               env={"_ORIGAKNIT_COMPLETE": "bash_complete",
+                                    "COMP_WORDS": "origaknit expl", "COMP_CWORD": "1"})
+    assert "explain" in words.output

@@ -11,6 +11,7 @@ fusible: true
 # convention: origaknit
 # orient: best           # or 0, 90, 180, 270; `origaknit orient PATTERN` shows the eight ways
 # weights: {r: 1, min: 0.5, weak: 0.2, time: 0.1}
+# strict: true           # for CI: a chart that keeps too little of its pattern fails the run
 
 patterns:                # per-pattern overrides: paths relative to this folder, or globs
   preliminary-base.svg:

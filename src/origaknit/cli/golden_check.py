@@ -264,8 +264,8 @@ def made_from(golden_dir: Path, jobs: list[Job]) -> Path | None:
     votes: dict[Path, int] = {}
     for job in jobs:
         above = job.source.resolve().parent.parts
-        for key in by_name.get(f"{job.stem}{GOLDEN_SUFFIX}", ()):
-            folders = key.parts[:-1]
+        for golden in by_name.get(f"{job.stem}{GOLDEN_SUFFIX}", ()):
+            folders = golden.parts[:-1]
             if len(folders) < len(above) and above[len(above) - len(folders):] == folders:
                 root = Path(*above[:len(above) - len(folders)])
                 votes[root] = votes.get(root, 0) + 1

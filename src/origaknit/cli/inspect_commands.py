@@ -207,7 +207,10 @@ def explain_command(source: str, row: int, stitch: int, cli_settings: dict[str, 
         except OrigaknitError as exc:
             fail(exc)
     else:
-        (job,) = plan_jobs((source,), cli_settings, recursive, no_project) or (None,)
+        jobs = plan_jobs((source,), cli_settings, recursive, no_project)
+        if len(jobs) != 1:
+            fail(usage(f"{source}: explain takes one pattern file, not {len(jobs)}"))
+        job = jobs[0]
         try:
             chart = compile_job(job)
             rules = rules_for(job.options)

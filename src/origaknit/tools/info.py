@@ -32,11 +32,11 @@ def describe(path: str | Path, *, convention: str = DEFAULT_CONVENTION, gauge: s
         other = _readable_with(path, convention)
         if other is None:
             raise
-        info = describe(path, convention=other, gauge=gauge, width_mm=width_mm, scale=scale,
+        read = describe(path, convention=other, gauge=gauge, width_mm=width_mm, scale=scale,
                         machine=machine)
-        info["refused"] = {"convention": convention, "reason": exc.message,
+        read["refused"] = {"convention": convention, "reason": exc.message,
                            "fix": f"--convention {other}"}
-        return info
+        return read
     cleaned, report = clean(pattern)
     info: dict[str, Any] = {
         "file": str(path),

@@ -77,13 +77,16 @@ def test_shipped_patterns_keep_their_creases():
         assert chart.fidelity.faithful, (path, chart.fidelity)
 
 
-def test_a_fine_grid_keeps_little_and_the_width_search_stops_at_the_bed():
+def test_a_fine_grid_gets_a_wider_sheet_or_the_widest_the_bed_takes():
     from origaknit.tools.generate import generate
 
     fine = generate("miura-ori", cells_x=40, cells_y=8, cell_width=2, cell_height=2)
-    chart = origaknit.compile(fine, GAUGE, width_mm=30)
-    text = kept_warning(chart.warnings)
-    assert "--width-mm" in text
+    text = kept_warning(origaknit.compile(fine, GAUGE, width_mm=30).warnings)
+    assert re.search(r"; at --width-mm \d+ it would keep \d+%", text), text
+    finest = generate("miura-ori", cells_x=100, cells_y=4, cell_width=2, cell_height=2)
+    text = kept_warning(origaknit.compile(finest, GAUGE, width_mm=100).warnings)
+    assert "even at --width-mm 626, the widest the sk840's 200 needles take, it would keep" \
+        in text and text.endswith("simplify the pattern or knit a part of it")
 
 
 def test_compile_warns_and_strict_fails(maze, tmp_path):

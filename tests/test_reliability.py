@@ -508,6 +508,10 @@ def written(tmp_path):
     shutil.copy(BASE, first)
     assert run("compile", first, "-g", "3.2x4.1", "-f", FORMATS, "-o", out, "-q",
                "--timeout", "0").exit_code == 0
+    # the selection files its instructions brought along: the second pattern makes none,
+    # and files a run does not write are not what these tests are about
+    for name in ("base.needles.png", "base.ec1.svg"):
+        (out / name).unlink()
     second = tmp_path / "b" / "base.svg"
     second.parent.mkdir()
     shutil.copy(PATTERNS / "slash-valley.svg", second)

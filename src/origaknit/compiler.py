@@ -12,7 +12,7 @@ from typing import Any
 from .errors import FitError, PatternError, bounded
 from .knit.chart import Chart, Join
 from .knit.gauge import Gauge, implausible
-from .knit.grid import Grid
+from .knit.grid import MAX_ROWS, Grid
 from .knit.rules import Rules, load_rules
 from .knit.stitching import narrow_fusible, stitch_layers
 from .machine.profile import Machine, load_machine
@@ -227,6 +227,11 @@ def wider_sheet(drawing: Drawing, options: CompileOptions, orientation: Orientat
     sheet, _, _ = laid(drawn)
     across = sheet.width_mm / drawn  # width on the machine per drawn width
     widest = math.floor((bed.needles + 0.499) / gauge.stitches_per_cm * 10 / across)
+    bound = f"the widest the {options.machine}'s {bed.needles} needles take"
+    # and no taller than a chart may be (a tall, narrow sheet reaches it first)
+    tallest = math.floor(MAX_ROWS / (gauge.rows_per_cm / 10) / (sheet.height_mm / drawn))
+    if tallest < widest:
+        widest, bound = tallest, f"the widest whose chart stays within {MAX_ROWS:,} rows"
 
     def at(width: float):  # -> Fidelity
         sheet, grid, resized = laid(width)
@@ -240,9 +245,8 @@ def wider_sheet(drawing: Drawing, options: CompileOptions, orientation: Orientat
         else:
             low = width
     if high is None:
-        return (f"even at --width-mm {widest:g}, the widest the {bed.name}'s {bed.needles} "
-                f"needles take, it would {at(widest).gain()}: simplify the pattern or "
-                "knit a part of it")
+        return (f"even at --width-mm {widest:g}, {bound}, it would {at(widest).gain()}: "
+                "simplify the pattern or knit a part of it")
     for _ in range(_HALVINGS):
         middle = (low + high) / 2
         if at(middle).good:

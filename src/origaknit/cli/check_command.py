@@ -119,7 +119,8 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
                               + (" (dry run)" if dry_run and status != "unchanged" else ""))
         else:
             progress.echo(result.extra["report"])
-        if result.unfaithful and status != "not stored (--strict)":
+        if result.unfaithful and status != "not stored (--strict)" and (
+                not quiet or result.strict_failure):
             progress.echo(f"origaknit: warning: {result.job.source}: the chart "
                           f"{result.fidelity.words()}"
                           + ("; the golden stores it as it is" if update else "")

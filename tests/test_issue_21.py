@@ -432,3 +432,13 @@ def test_shell_completion_as_the_readme_documents_it():
                                env={"_ORIGAKNIT_COMPLETE": "bash_complete",
                                     "COMP_WORDS": "origaknit expl", "COMP_CWORD": "1"})
     assert "explain" in words.output
+
+
+def test_the_knitting_page_comes_with_the_selection_files_it_names(tmp_path):
+    result = run("compile", KRESLING, "-g", GAUGE, "-f", "html", "-o", str(tmp_path),
+                 "--yarns", "laid-in")
+    assert result.exit_code == 0, result.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "kresling.knit.html", "kresling.needles.png"]
+    page = (tmp_path / "kresling.knit.html").read_text()
+    assert "kresling.ec1.svg" in page and "not written: the tuck selection" in page

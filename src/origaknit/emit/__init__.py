@@ -88,6 +88,12 @@ def _knitout(chart: Chart, job: _Render) -> bytes:
     return render_knitout(chart, job.options.vbed)
 
 
+def _page(chart: Chart, job: _Render) -> bytes:
+    from .page import render_page
+
+    return render_page(job.plan(chart), job.report(chart), job.unwritten)
+
+
 def _report(as_json: bool) -> Callable[[Chart, _Render], bytes]:
     def render(chart: Chart, job: _Render) -> bytes:
         report = job.report(chart)
@@ -120,13 +126,14 @@ RENDERERS: dict[str, Callable[[Chart, _Render], bytes]] = {
     "knitout": _knitout,
     "report": _report(as_json=False),
     "report-json": _report(as_json=True),
+    "html": _page,
 }
 
 
 def with_referred(chart: Chart, job: _Render, chosen: tuple[str, ...]) -> tuple[str, ...]:
-    """``chosen`` and the selection outputs the instructions name (the needles image and the
-    EC1 sheet, or the punchcard, when the plan's tuck rows read a selection), so that the
-    page and the files it names are written together."""
+    """``chosen`` and the selection outputs the instructions (and the knitting page) name:
+    the needles image and the EC1 sheet, or the punchcard, when the plan's tuck rows read a
+    selection, so that the page and the files it names are written together."""
     from .instructions import referred_outputs
 
     return tuple(dict.fromkeys((*chosen, *referred_outputs(job.plan(chart)))))
@@ -157,11 +164,12 @@ def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
     out = Path(out_dir)
     job = _Render(options)
     asked = set(chosen)
-    if "instructions" in chosen:
+    if {"instructions", "html"} & set(chosen):
         chosen = with_referred(chart, job, chosen)
     rendered = {}
-    # the instructions last: they mark the selection files that could not be written
-    for fmt in sorted(chosen, key=lambda f: f == "instructions"):
+    # the instructions and the knitting page last: they mark the selection files that could
+    # not be written
+    for fmt in sorted(chosen, key=lambda f: f in ("instructions", "html")):
         start = time.perf_counter()
         try:
             rendered[fmt] = RENDERERS[fmt](chart, job)

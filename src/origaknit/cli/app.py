@@ -38,6 +38,12 @@ def fail(exc: Exception) -> NoReturn:
     sys.exit(exc.exit_status if isinstance(exc, OrigaknitError) else 2)
 
 
+def quiet_and_verbose(quiet: bool, verbose: bool) -> None:
+    """Refuse ``-q`` with ``-v``: they ask for less and more at once."""
+    if quiet and verbose:
+        fail(usage("give -q or -v, not both"))
+
+
 def usage(message: str) -> Exception:
     """A usage error (exit status 2) for ``fail``."""
     from ..errors import UsageError
@@ -170,6 +176,9 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
                      help="Chart PNG and preview cells: square, or as wide and tall as a "
                           "stitch and a row (the piece as it comes off the machine)  "
                           "[default: square]"),
+        click.option("--strict/--no-strict", default=None,
+                     help="Fail (exit status 1) on a chart that keeps too little of its "
+                          "pattern (creases finer than a stitch), instead of warning."),
         click.option("--no-project", is_flag=True, help="Ignore origaknit.yaml project files."),
         click.option("-r", "--recursive", is_flag=True, help="Look for patterns in subfolders."),
     ]
@@ -192,17 +201,26 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
 def plan_jobs(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive: bool,
               no_project: bool, quiet: bool = False) -> list[Any]:
     """Plan the jobs, checking every option that can be checked before compiling anything;
-    a file found under two names is noted (unless ``quiet``)."""
+    a file found under two names is noted (unless ``quiet``).
+
+    A pattern file that does not exist is left to its compile, which says "no such file":
+    a misspelt folder must not read as a missing gauge (its project file is not found)."""
     from ..errors import OrigaknitError
     from ..options import from_names
     from .batch import plan
+    from .project import project_warnings
 
     try:
         from_names({k: v for k, v in cli_settings.items() if v is not None})  # the flags alone
         notes: list[str] = []
         jobs = plan(patterns, cli_settings, recursive=recursive, use_project=not no_project,
                     notes=notes)
+        if not quiet and not no_project:
+            for line in project_warnings([job.source for job in jobs if job.source.exists()]):
+                click.echo(f"origaknit: warning: {line}", err=True)
         for job in jobs:
+            if not job.source.exists():
+                continue
             try:
                 job.options.check()
             except OrigaknitError as exc:

@@ -33,6 +33,9 @@ from .app import (
               help="Write the golden charts from this compile (new and changed ones).")
 @click.option("--prune", is_flag=True,
               help="With --update: delete goldens check wrote that no pattern makes any more.")
+@click.option("--force", is_flag=True,
+              help="With --update --prune: remove goldens even when that is every golden of "
+                   "the folder.")
 @click.option("--dry-run", is_flag=True,
               help="With --update: report what would be written and deleted; change nothing.")
 @click.option("-j", "--jobs", type=int, metavar="N", help="Worker processes [default: CPUs].")
@@ -40,7 +43,7 @@ from .app import (
 @timeout_option
 def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict[str, Any],
                   recursive: bool, no_project: bool, output_dir: str | None, update: bool,
-                  prune: bool, dry_run: bool, jobs: int | None, quiet: bool,
+                  prune: bool, force: bool, dry_run: bool, jobs: int | None, quiet: bool,
                   timeout: float | None) -> None:
     """Compile PATTERNS (default: this folder, recursively, leaving GOLDEN_DIR out) and
     compare the charts with the goldens in GOLDEN_DIR.
@@ -48,21 +51,26 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
     Goldens are <stem>.chart.json files laid out as `compile -o GOLDEN_DIR` writes them;
     GOLDEN_DIR/origaknit-goldens.txt lists those check wrote (--prune deletes only those).
     Exit status 1 on any changed chart, new pattern without a golden, extra golden, bad
-    golden, or pattern that does not compile; with --update, only for the last.
+    golden, or pattern that does not compile; with --update, only for the last. A chart that
+    keeps too little of its pattern is warned about (and --update stores it); with --strict
+    it fails the check, and --update does not store it.
     """
     from ..errors import OrigaknitError, listed, shown
     from .batch import run
     from .golden_check import (
         CHECK_ORDER,
         FAILED_TO_COMPILE,
+        STRICT_FAILURE,
         UPDATE_ORDER,
         CheckWork,
         check_layout,
         extra_goldens,
         golden_key,
         golden_path,
+        made_from_hint,
         manifest_entries,
         outside_reason,
+        read_manifest,
         update_manifest,
         write_gitignore,
     )
@@ -71,6 +79,8 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
         fail(usage("--prune goes with --update"))
     if dry_run and not update:
         fail(usage("--dry-run goes with --update"))
+    if force and not prune:
+        fail(usage("--force goes with --update --prune"))
     default_inputs = not patterns
     if default_inputs:
         patterns, recursive = (".",), True
@@ -84,6 +94,16 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
         check_layout(golden, patterns, planned, output_dir, default_inputs=default_inputs)
     except OrigaknitError as exc:
         fail(exc)
+    elsewhere = made_from_hint(golden, planned)
+    folders = any(Path(p).is_dir() for p in patterns)
+    if update and prune and not force and not dry_run and folders:
+        doomed = extra_goldens(golden, planned, recursive=recursive)
+        if doomed and set(doomed) >= set(read_manifest(golden)) & set(
+                key for key in read_manifest(golden) if (golden / key).is_file()):
+            fail(usage(f"--prune would remove every golden in {golden_dir} ({len(doomed)}), "
+                       "as no pattern checked here makes any of them"
+                       + (f"; {elsewhere}" if elsewhere else "")
+                       + "; give --force if you mean it"))
     progress = Progress([str(job.source) for job in planned], not quiet)
     tally: dict[str, int] = {}
     kept: set[str] = set()
@@ -113,9 +133,17 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
                               + (" (dry run)" if dry_run and status != "unchanged" else ""))
         else:
             progress.echo(result.extra["report"])
+        if result.unfaithful and status != "not stored (--strict)" and (
+                not quiet or result.strict_failure):
+            progress.echo(f"origaknit: warning: {result.job.source}: the chart "
+                          f"{result.fidelity.words()}"
+                          + ("; the golden stores it as it is" if update else "")
+                          + " (compile it to see the --width-mm that would keep it; --strict "
+                          "fails the check on it)", err=True)
+            if result.strict_failure:
+                tally[STRICT_FAILURE] = tally.get(STRICT_FAILURE, 0) + 1
         progress.show()
     progress.clear()
-    folders = any(Path(p).is_dir() for p in patterns)
     refused = manifest_entries(golden)[1]
     if refused:
         click.echo(f"origaknit: warning: {shown(str(golden / 'origaknit-goldens.txt'))}: "
@@ -142,12 +170,14 @@ def check_command(golden_dir: str, patterns: tuple[str, ...], cli_settings: dict
             write_gitignore(golden)
         except OrigaknitError as exc:
             fail(exc)
+    if elsewhere:
+        click.echo(f"check: no golden here is the golden of a pattern checked; {elsewhere}")
     order = UPDATE_ORDER + ("extra golden",) if update else CHECK_ORDER
     summary = ", ".join(f"{tally[k]} {k}" for k in order if tally.get(k)) or "nothing checked"
     click.echo(f"check: {summary}" + (" (dry run: nothing written or removed)"
                                       if dry_run else ""))
     if update:
-        bad = sum(tally.get(k, 0) for k in FAILED_TO_COMPILE)
+        bad = sum(tally.get(k, 0) for k in (*FAILED_TO_COMPILE, STRICT_FAILURE))
     else:
         bad = sum(n for k, n in tally.items() if k != "same")
     sys.exit(1 if bad else 0)

@@ -31,11 +31,15 @@ GOLDEN_SUFFIX = ".chart.json"
 #: Statuses, in the order the summary lists them; the first group is a check's, the second
 #: an update's. Only "same" (check) and "new"/"updated"/"unchanged" (update) are success.
 CHECK_ORDER = ("same", "changed", "new (no golden)", "no longer compiles", "does not compile",
-               "bad golden", "extra golden")
+               "bad golden", "keeping too little (--strict)", "extra golden")
 UPDATE_ORDER = ("new", "updated", "unchanged", "no longer compiles", "does not compile",
-                "not written", "removed")
+                "not written", "not stored (--strict)", "removed")
 #: An update's failures: the statuses that make its exit status 1.
-FAILED_TO_COMPILE = ("no longer compiles", "does not compile", "not written")
+FAILED_TO_COMPILE = ("no longer compiles", "does not compile", "not written",
+                     "not stored (--strict)")
+#: Counted besides a pattern's status: a chart that keeps too little of its pattern
+#: (:mod:`origaknit.knit.fidelity`) under --strict.
+STRICT_FAILURE = "keeping too little (--strict)"
 #: Largest manifest read (a line per golden: a million goldens fit).
 MAX_MANIFEST_BYTES = 64 * 1024 * 1024
 
@@ -87,7 +91,7 @@ class CheckWork:
             return self.failed(job, OUT_OF_MEMORY)
         except Exception as exc:  # noqa: BLE001 - a bug must not stop the check
             return self.failed(job, internal_error(exc))
-        result = Result(job, width=chart.width, height=chart.height)
+        result = Result(job, width=chart.width, height=chart.height, fidelity=chart.fidelity)
         golden = golden_path(self.golden_dir, job)
         if self.update:
             return self._update(result, chart, golden)
@@ -116,12 +120,12 @@ class CheckWork:
         if self.output_dir is None:
             report += "\n  (check -o DIR draws the changed cells in DIR/<stem>.diff.png)"
         else:
-            from ..emit.diff_png import render_diff_png
+            from ..emit.diff_png import GOLDEN_NAMES, render_diff_png
             from ..io.atomic import write_bytes
 
             picture = Path(self.output_dir) / job.subdir / f"{job.stem}.diff.png"
             try:
-                write_bytes(picture, render_diff_png(diff))
+                write_bytes(picture, render_diff_png(diff, GOLDEN_NAMES))
                 report += f"\n  changed cells drawn in {picture}"
             except OrigaknitError as exc:
                 report += f"\n  (no diff picture: {exc})"
@@ -139,6 +143,12 @@ class CheckWork:
                                       f"{shown(str(golden))} {why}"}
             return result
         status = "new"
+        if result.strict_failure:
+            result.extra = {"status": "not stored (--strict)",
+                            "report": f"{result.job.source}: golden not stored: the chart "
+                                      f"{result.fidelity.words()} (--strict; compile it to see "
+                                      "the --width-mm that would keep it)"}
+            return result
         if golden.is_file():
             try:
                 status = "unchanged" if compare(read_chart(golden), chart).same else "updated"
@@ -305,3 +315,49 @@ def check_layout(golden_dir: Path, inputs: Iterable[str], jobs: list[Job],
         if _inside(out, golden) or _inside(golden, out):
             raise UsageError(f"-o {output_dir} overlaps the golden folder {name}: put diff "
                              "pictures in a folder of their own")
+
+
+def golden_keys_found(golden_dir: Path) -> set[str]:
+    """Every golden in the folder: those the manifest lists and the ``.chart.json`` files."""
+    found = {key for key in read_manifest(golden_dir) if (golden_dir / key).is_file()}
+    if golden_dir.is_dir():
+        found |= {p.relative_to(golden_dir).as_posix()
+                  for p in golden_dir.rglob(f"*{GOLDEN_SUFFIX}") if p.is_file()}
+    return found
+
+
+def made_from(golden_dir: Path, jobs: list[Job]) -> Path | None:
+    """When goldens exist but none is a pattern's golden here, the folder (resolved) they
+    look made from: the patterns' files and the goldens' paths agree below it (goldens made
+    with ``check golden patterns`` and checked from the folder above, say). None otherwise."""
+    found = golden_keys_found(golden_dir)
+    if not found or not jobs or any(golden_key(job) in found for job in jobs):
+        return None
+    by_name: dict[str, list[PurePosixPath]] = {}
+    for key in found:
+        by_name.setdefault(PurePosixPath(key).name, []).append(PurePosixPath(key))
+    votes: dict[Path, int] = {}
+    for job in jobs:
+        above = job.source.resolve().parent.parts
+        for golden in by_name.get(f"{job.stem}{GOLDEN_SUFFIX}", ()):
+            folders = golden.parts[:-1]
+            if len(folders) < len(above) and above[len(above) - len(folders):] == folders:
+                root = Path(*above[:len(above) - len(folders)])
+                votes[root] = votes.get(root, 0) + 1
+    if not votes:
+        return None
+    return max(sorted(votes), key=lambda root: votes[root])
+
+
+def made_from_hint(golden_dir: Path, jobs: list[Job]) -> str:
+    """`` the goldens look made from `check GOLDEN ROOT`...`` (or "" when no folder fits)."""
+    root = made_from(golden_dir, jobs)
+    if root is None:
+        return ""
+    nested = " -r" if any("/" in key for key in golden_keys_found(golden_dir)) else ""
+    golden = golden_dir.resolve()
+    if _inside(golden, root):  # the goldens' folder is inside the patterns' folder
+        return (f"the goldens look made from `check {os.path.relpath(golden, root)}` run in "
+                f"{os.path.relpath(root)} (the same patterns, checked from another folder)")
+    return (f"the goldens look made from `check {golden_dir} {os.path.relpath(root)}{nested}`"
+            " (the same patterns, checked from another folder)")

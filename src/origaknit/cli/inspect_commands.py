@@ -9,7 +9,16 @@ from typing import Any
 import click
 
 from ..options import DEFAULT_CONVENTION, DEFAULT_MACHINE
-from .app import CONTEXT, compile_options, error, fail, main, usage
+from .app import (
+    CONTEXT,
+    compile_options,
+    error,
+    fail,
+    main,
+    plan_jobs,
+    quiet_and_verbose,
+    usage,
+)
 
 
 @main.command("diff", context_settings=CONTEXT,
@@ -36,10 +45,19 @@ def diff_command(was: str, now: str, png_path: str | None) -> None:
         from ..io.atomic import write_bytes
 
         try:
-            write_bytes(png_path, render_diff_png(diff))
+            write_bytes(png_path, render_diff_png(diff, diff_names(was, now)))
         except OrigaknitError as exc:
             fail(exc)
     sys.exit(1)
+
+
+def diff_names(was: str, now: str) -> tuple[str, str]:
+    """The diff picture's panel names for two chart files: ``A (x.chart.json)``."""
+    from pathlib import Path
+
+    from ..errors import clipped
+
+    return (f"A ({clipped(Path(was).name, 60)})", f"B ({clipped(Path(now).name, 60)})")
 
 
 def _pattern_options(command: Callable[..., Any]) -> Callable[..., Any]:
@@ -50,7 +68,8 @@ def _pattern_options(command: Callable[..., Any]) -> Callable[..., Any]:
         click.option("--scale", type=float, metavar="FACTOR", help="Multiply every length."),
         click.option("--convention", default=DEFAULT_CONVENTION, show_default=True,
                      metavar="NAME", help="SVG colour convention."),
-        click.option("--machine", default=DEFAULT_MACHINE, show_default=True, metavar="NAME"),
+        click.option("--machine", default=DEFAULT_MACHINE, show_default=True, metavar="NAME",
+                     help="Machine profile whose needles the chart must fit (with --gauge)."),
         click.option("--json", "as_json", is_flag=True, help="Machine-readable output."),
     ]):
         command = option(command)
@@ -104,20 +123,29 @@ def info_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
 @main.command("lint", context_settings=CONTEXT,
               short_help="Check a pattern before knitting it.")
 @_pattern_options
+@click.option("-q", "--quiet", is_flag=True, help="Print errors only, and no summary line.")
+@click.option("-v", "--verbose", is_flag=True,
+              help="Print every finding, not the first few of each check.")
 def lint_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float | None,
-                 scale: float | None, convention: str, machine: str, as_json: bool) -> None:
+                 scale: float | None, convention: str, machine: str, as_json: bool,
+                 quiet: bool, verbose: bool) -> None:
     """Check each PATTERN (.svg, .fold, .cp or .opx) before knitting: flat-foldability
     (Maekawa, Kawasaki) at interior vertices, unassigned creases, creases near an orientation
-    threshold, and with a gauge, creases shorter than a stitch or too close together. Exit 1
-    only for errors: what would make compile fail or knit a wrong chart."""
+    threshold, and with a gauge, creases shorter than a stitch or too close together.
+
+    Findings are grouped per check with a count and the first few places (-v: all), then a
+    summary line. Exit 1 only for errors: what would make compile fail or knit a wrong
+    chart."""
     import json
 
     from ..errors import OrigaknitError
-    from ..tools.lint import lint_file
+    from ..tools.lint import lint_file, report_lines, summary_line
 
+    quiet_and_verbose(quiet, verbose)
     _check_sizes(width_mm, scale)
     errors = 0
     report = []
+    everything = []
     for pattern in patterns:
         try:
             findings = lint_file(pattern, gauge=gauge, width_mm=width_mm, scale=scale,
@@ -125,14 +153,15 @@ def lint_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
         except OrigaknitError as exc:
             fail(exc)
         errors += sum(1 for f in findings if f.level == "error")
+        everything += findings
         report.append({"file": pattern, "findings": [f.to_dict() for f in findings]})
         if not as_json:
-            if not findings:
-                click.echo(f"{pattern}: no problems found")
-            for f in findings:
-                click.echo(f"{pattern}: {f.level}: {f.message}")
+            for line in report_lines(pattern, findings, quiet=quiet, verbose=verbose):
+                click.echo(line)
     if as_json:
         click.echo(json.dumps(report, indent=1))
+    elif not quiet:
+        click.echo(summary_line(len(patterns), everything))
     sys.exit(1 if errors else 0)
 
 
@@ -156,3 +185,53 @@ def config_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], recu
         where = f"project file {project}" if project else "no project file"
         click.echo(f"{job.source} ({where}):")
         click.echo(job.options.describe())
+
+
+@main.command("explain", context_settings=CONTEXT,
+              short_help="Say why one cell of a chart holds its stitch.")
+@click.argument("source", metavar="CHART.json|PATTERN")
+@click.argument("row", type=int)
+@click.argument("stitch", type=int)
+@compile_options
+def explain_command(source: str, row: int, stitch: int, cli_settings: dict[str, Any],
+                    recursive: bool, no_project: bool) -> None:
+    """Print the stitch, yarn, crease(s) and rule of the cell at ROW and STITCH (both from 1,
+    row 1 at the bottom, stitch 1 at the left, as the chart prints them).
+
+    SOURCE is a pattern file, compiled with the compile options (--gauge, or the project
+    file's), or a <stem>.chart.json, which records no creases: for it the crease is unknown.
+
+    Example: origaknit explain patterns/preliminary-base.svg 31 25 -g 3.2x4.1
+    """
+    from ..compiler import rules_for
+    from ..errors import OrigaknitError
+    from ..knit.chart import read_chart
+    from ..tools.explain import explain_cell
+    from .batch import compile_job, error_line
+
+    rules = None
+    if source.lower().endswith(".json"):
+        given = sorted(k for k, v in cli_settings.items() if v is not None)
+        if given or recursive:
+            fail(usage(f"--{(given or ['recursive'])[0]} applies to a pattern file, not to a "
+                       "chart file (its chart is compiled already)"))
+        try:
+            chart = read_chart(source)
+        except OrigaknitError as exc:
+            fail(exc)
+    else:
+        jobs = plan_jobs((source,), cli_settings, recursive, no_project)
+        if len(jobs) != 1:
+            fail(usage(f"{source}: explain takes one pattern file, not {len(jobs)}"))
+        job = jobs[0]
+        try:
+            chart = compile_job(job)
+            rules = rules_for(job.options)
+        except OrigaknitError as exc:
+            error(error_line(job, exc))
+            sys.exit(exc.exit_status)
+    try:
+        lines = explain_cell(chart, row, stitch, rules)
+    except IndexError as exc:
+        fail(usage(f"{source}: {exc}"))
+    click.echo("\n".join(lines))

@@ -7,6 +7,7 @@ its carriage pass, in the order the knitter meets it.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -169,9 +170,10 @@ class Steps:
     finish: list[str]
 
 
-def knitting_steps(plan: Plan) -> Steps:
-    """Every part of :func:`render_instructions`, with the rows one by one."""
-    writer = _Writer(plan)
+def knitting_steps(plan: Plan, unwritten: Mapping[str, str] | None = None) -> Steps:
+    """Every part of :func:`render_instructions`, with the rows one by one (``unwritten`` as
+    there)."""
+    writer = _Writer(plan, unwritten=unwritten)
     parts: list[tuple[str, list[str]]] = [("", [])]
     for line in writer.before_rows():
         if line.startswith("## "):
@@ -185,10 +187,29 @@ def knitting_steps(plan: Plan) -> Steps:
     return Steps(parts[0][1], parts[1:], rows, writer._finish()[2:])
 
 
-def render_instructions(plan: Plan, *, swatch: bool = False) -> str:
+def render_instructions(plan: Plan, *, swatch: bool = False,
+                        unwritten: Mapping[str, str] | None = None) -> str:
     """The plan as Markdown; ``swatch`` for a gauge swatch, whose gauge is still to be
-    measured and whose fusible yarn is not heat-set before measuring."""
-    return "\n".join(_Writer(plan, swatch).lines()) + "\n"
+    measured and whose fusible yarn is not heat-set before measuring. ``unwritten`` maps the
+    selection outputs the page names that this run could not write to why: the page marks
+    them "not written"."""
+    return "\n".join(_Writer(plan, swatch, unwritten or {}).lines()) + "\n"
+
+
+def referred_outputs(plan: Plan) -> tuple[str, ...]:
+    """The selection outputs the instructions tell the knitter to use (``needles``, ``ec1``,
+    ``punchcard``): written with them, so that the page never names a file that is not there
+    without saying so."""
+    cam = any(isinstance(op, Tuck) and op.method == "tuck_cam"
+              for p in plan.passes for op in p.operations)
+    machine = plan.machine
+    if not cam:
+        return ()
+    if machine.patterning == "electronic":
+        return tuple(dict.fromkeys(["needles", *(route.output for route in machine.routes)]))
+    if machine.patterning == "punchcard":
+        return ("punchcard", "punchcard-txt")
+    return ()
 
 
 def _within(cell: int, count: int) -> int:
@@ -197,9 +218,11 @@ def _within(cell: int, count: int) -> int:
 
 
 class _Writer:
-    def __init__(self, plan: Plan, swatch: bool = False) -> None:
+    def __init__(self, plan: Plan, swatch: bool = False,
+                 unwritten: Mapping[str, str] | None = None) -> None:
         self.plan = plan
         self.swatch = swatch
+        self.unwritten = unwritten or {}
         self.machine = plan.machine
         self.names = plan.needles(list(range(plan.chart.width)))
         self.index = {name: s for s, name in enumerate(self.names)}
@@ -210,6 +233,11 @@ class _Writer:
             plan.yarn_method, "lay_yarns")
         if any(p.blocks for p in plan.passes):
             self.used.add(laying)
+
+    def not_written(self, output: str) -> str:
+        """`` (not written: why)`` after a selection file this run could not write."""
+        why = self.unwritten.get(output)
+        return f"; not written: {why}" if why else ""
 
     def flag(self, method: str | None) -> str:
         return f" {FLAG}" if method and method in self.plan.unverified else ""
@@ -492,12 +520,14 @@ class _Writer:
                 columns = (f"its left column is your leftmost needle, {left}" if not
                            machine.knit_side else f"its left column is chart stitch 1, {right}")
                 out.append(f"- `{stem}.needles.png` covers needles {left} to {right}: its bottom "
-                           f"row is the first pass, {columns}, and {polarity}{flag}.")
+                           f"row is the first pass, {columns}, and {polarity}{flag}"
+                           f"{self.not_written('needles')}.")
                 for route in machine.routes:
                     source = f" (source: {route.source})" if route.source else ""
                     rflag = "" if route.verified else f" {FLAG}"
                     target = f"`{stem}.ec1.svg`" if route.output == "ec1" else \
                         f"`{stem}.{route.output}.png`"
+                    target += self.not_written(route.output)
                     out.append(f"- **{route.name}** ({target}): {route.text}{rflag}{source}.")
                     if route.name == "Ctrl+Knit":
                         out.extend(self._ctrl_knit_colour())
@@ -512,7 +542,8 @@ class _Writer:
             elif machine.patterning == "punchcard":
                 for route in machine.routes:
                     rflag = "" if route.verified else f" {FLAG}"
-                    out.append(f"- **{route.name}** (`{stem}.punchcard.svg`): {route.text}{rflag}.")
+                    out.append(f"- **{route.name}** (`{stem}.punchcard.svg`"
+                               f"{self.not_written('punchcard')}): {route.text}{rflag}.")
                 out.extend(self._unavailable_routes())
                 out.append(f"- Release the card before row {main[0].row}, the first "
                            f"{machine.main.name} row, so it turns one row per pass; lock it "

@@ -19,6 +19,7 @@ import hashlib
 import html
 import json
 import re
+from collections.abc import Mapping
 from importlib import resources
 from typing import TYPE_CHECKING, Any
 
@@ -49,10 +50,12 @@ KINDS = {
 }
 
 
-def render_page(plan: Plan, report: FoldReport | None = None) -> bytes:
+def render_page(plan: Plan, report: FoldReport | None = None,
+                unwritten: Mapping[str, str] | None = None) -> bytes:
     """The page for ``plan`` (its chart with its creases, as compiled), and the fold
-    report's expected R per crease when given."""
-    data = page_data(plan, report)
+    report's expected R per crease when given; ``unwritten`` marks the selection files it
+    names that were not written, as the instructions do."""
+    data = page_data(plan, report, unwritten)
     text = json.dumps(data, ensure_ascii=False, separators=(",", ":"))
     # the page's identity for its saved progress: its own content, which follows the plan
     digest = hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
@@ -72,10 +75,11 @@ def _asset(name: str) -> str:
     return resources.files("origaknit").joinpath(f"data/page/{name}").read_text("utf-8")
 
 
-def page_data(plan: Plan, report: FoldReport | None = None) -> dict[str, Any]:
+def page_data(plan: Plan, report: FoldReport | None = None,
+              unwritten: Mapping[str, str] | None = None) -> dict[str, Any]:
     """Everything the page's script reads, as plain JSON values."""
     chart, machine = plan.chart, plan.machine
-    steps = knitting_steps(plan)
+    steps = knitting_steps(plan, unwritten)
     g = chart.gauge
     return {
         "format": FORMAT,

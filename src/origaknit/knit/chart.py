@@ -11,13 +11,16 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import ChartFileError, OrigaknitError, clipped, quoted, read_document
 from ..pattern.orientation import Orientation
 from .gauge import Gauge
+
+if TYPE_CHECKING:
+    from .fidelity import Fidelity
 
 KNIT, PURL, TUCK, LEFT_TWIST, RIGHT_TWIST, NO_STITCH = "k", "p", "t", "l", "r", "."
 MAIN, FUSIBLE, NO_YARN = "a", "f", "."
@@ -103,6 +106,8 @@ class Chart:
     #: fusible blocks narrower than this were knitted in the main yarn alone
     #: (``--min-fusible``); recorded in the JSON only when above 1
     min_fusible: int = field(default=1, compare=False)
+    #: how much of its pattern the chart keeps (:mod:`.fidelity`); None when read from JSON
+    fidelity: Fidelity | None = field(default=None, compare=False, repr=False)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Chart):
@@ -159,6 +164,22 @@ class Chart:
                                          j.end[1] * ch, "J", j.source) for j in self.joins])
         return tuple((self.joins[a], self.joins[b]) for a, b in pairs)
 
+    def creases_at(self, row: int, stitch: int) -> tuple[int, list[int]]:
+        """The crease credited with cell (row, stitch), both from 1 (-1: none, a panel), and
+        every crease that claimed the cell, sorted (indices into ``crease_sources``)."""
+        if self.crease_index is None:
+            return -1, []
+        index = int(self.crease_index[row - 1, stitch - 1])
+        if index < 0:
+            return -1, []
+        met = [index]
+        if self.crease_cells is not None:
+            keys, ids = self.crease_cells
+            key = (row - 1) * self.width + stitch - 1
+            lo, hi = np.searchsorted(keys, [key, key + 1])
+            met = sorted(set(ids[lo:hi].tolist()) | {index})
+        return index, met
+
     def explain(self, row: int, stitch: int) -> str:
         """Why cell (row, stitch), both counted from 1, holds its stitch."""
         if not (1 <= row <= self.height and 1 <= stitch <= self.width):
@@ -166,17 +187,14 @@ class Chart:
                              f"{self.height} chart")
         code = str(self.stitches[row - 1, stitch - 1])
         text = f"row {row}, stitch {stitch}: {stitch_name(code)}"
+        if code == NO_STITCH:
+            return text
         if self.crease_index is None:
-            return f"{text}, panel"
-        index = int(self.crease_index[row - 1, stitch - 1])
+            return (f"{text}; which crease made it is unknown: a chart read back from JSON "
+                    "does not record its creases (explain the pattern file instead)")
+        index, met = self.creases_at(row, stitch)
         if index < 0:
             return f"{text}, panel"
-        met = [index]
-        if self.crease_cells is not None:
-            keys, ids = self.crease_cells
-            key = (row - 1) * self.width + stitch - 1
-            lo, hi = np.searchsorted(keys, [key, key + 1])
-            met = sorted(set(ids[lo:hi].tolist()) | {index})
         names = [self.crease_sources[i] for i in met]
         if code == KNIT and len(met) > 1:
             return (f"{text}, where {', '.join(names[:-1])} and {names[-1]} meet (left knit by "
@@ -248,7 +266,8 @@ class Chart:
             gauge = Gauge(float(spec["stitches_per_cm"]), float(spec["rows_per_cm"]))
             orientation = (Orientation.from_dict(doc["orientation"]) if "orientation" in doc
                            else Orientation())
-            return cls(str(doc.get("source", "")), gauge, *layers, joins=joins,
+            stitches, yarns, units = layers
+            return cls(str(doc.get("source", "")), gauge, stitches, yarns, units, joins=joins,
                        sheet_mm=(float(sheet.get("width", 0)), float(sheet.get("height", 0))),
                        warnings=tuple(doc.get("warnings", ())),
                        cleanup=tuple(doc.get("cleanup", ())), orientation=orientation,

@@ -72,8 +72,8 @@ from origaknit.emit.instructions import check_lines, render_instructions
 from origaknit.emit.knitout import render_knitout
 from origaknit.emit.png import render_png
 from origaknit.emit.text import render_text
+from origaknit.gauge import Gauge
 from origaknit.io import read_pattern
-from origaknit.knit.gauge import Gauge
 from origaknit.knit.grid import Grid
 from origaknit.knit.rules import load_rules
 from origaknit.knit.stitching import classify, stitch_layers

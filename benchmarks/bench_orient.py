@@ -3,9 +3,9 @@ the shipped library.
 
 What it measures
 ----------------
-* report    ``origaknit.tools.report.predict`` on the 200 x 1000 chart of
+* report    ``origaknit.analysis.report.predict`` on the 200 x 1000 chart of
   ``bench_compile.py`` (thousands of creases), and the Markdown and JSON it renders.
-* orient    ``origaknit.tools.orient.rank`` on that pattern (the eight orientations; the four
+* orient    ``origaknit.analysis.orient.rank`` on that pattern (the eight orientations; the four
   quarter-turned ones are 780 stitches wide and are refused before their grid is laid), and
   the same work done by hand: ``origaknit.compile`` + ``build_plan`` + ``predict`` for each
   orientation that fits, so the ranking's own overhead shows.
@@ -34,13 +34,13 @@ from typing import Any
 from bench_compile import GAUGE, build_pattern, measure
 
 import origaknit
-from origaknit.compiler import read_source
+from origaknit.analysis.orient import rank
+from origaknit.analysis.report import predict
+from origaknit.compiler import compile_drawing, read_source
 from origaknit.errors import FitError
 from origaknit.machine.plan import build_plan
 from origaknit.options import CompileOptions
 from origaknit.pattern.orientation import Orientation
-from origaknit.tools.orient import rank
-from origaknit.tools.report import predict
 
 LIBRARY = Path(__file__).resolve().parent.parent / "patterns" / "library"
 REPORT_TARGET_S = 0.25
@@ -77,11 +77,12 @@ def run(repeat: int) -> dict[str, Any]:
     report = stage("report (predict)", lambda: predict(chart, options))
     stage("report Markdown + JSON", lambda: (report.to_markdown(), report.to_json()))
     ranking = stage("orient (rank, 8 orientations)",
-                    lambda: rank(read_source(pattern, options), options))
+                    lambda: rank(read_source(pattern, options), options, compile_drawing))
     out["fitting orientations"] = sum(1 for c in ranking.candidates if c.usable)
     stage("by hand (compile + plan + report each)", lambda: _by_hand(pattern, options))
     for path in sorted(LIBRARY.glob("*.svg")):
-        stage(f"orient {path.name}", lambda p=path: rank(read_source(p, options), options))
+        stage(f"orient {path.name}",
+              lambda p=path: rank(read_source(p, options), options, compile_drawing))
     out["characterised creases"] = len(report.characterised)
     out["weak creases"] = len(report.weak)
     return out

@@ -42,10 +42,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_compile import GAUGE, build_pattern, measure  # noqa: E402
 
 import origaknit  # noqa: E402
+from origaknit.analysis.report import predict  # noqa: E402
 from origaknit.emit.page import render_page  # noqa: E402
 from origaknit.machine.plan import build_plan  # noqa: E402
 from origaknit.options import CompileOptions  # noqa: E402
-from origaknit.tools.report import predict  # noqa: E402
 
 OPEN_S, STEP_MS, SIZE_RATIO = 3.0, 50.0, 2.0
 

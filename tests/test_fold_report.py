@@ -7,14 +7,14 @@ import pytest
 from test_cli import run
 
 import origaknit
-from origaknit.compiler import read_source
+from origaknit.analysis.orient import Weights, choose, rank
+from origaknit.analysis.report import ReportError, knitted_as, load_table, predict
+from origaknit.compiler import compile_drawing, read_source
 from origaknit.emit.text import render_text
 from origaknit.errors import FitError, UsageError
 from origaknit.options import CompileOptions
 from origaknit.pattern.model import CreasePattern
 from origaknit.pattern.orientation import Orientation
-from origaknit.tools.orient import Weights, choose, rank
-from origaknit.tools.report import ReportError, knitted_as, load_table, predict
 
 from conftest import PATTERNS, square
 from invariants import check_invariants
@@ -246,7 +246,7 @@ def test_rotating_a_long_sheet_changes_its_width_and_keeps_width_mm_the_drawings
 
 def test_vertical_valley_on_r_alone_is_knitted_as_a_vertical_mountain():
     opts = options(orient="best", weights="r=1")
-    chosen = choose(read_source(PATTERNS / "vertical-valley.svg", opts), opts)
+    chosen = choose(read_source(PATTERNS / "vertical-valley.svg", opts), opts, compile_drawing)
     assert chosen.orientation == Orientation(0, turned_over=True)
     (crease,) = chosen.report.creases
     assert (crease.orientation, crease.fold, crease.r) == ("vertical", "M", 3.18)
@@ -258,9 +258,9 @@ def test_vertical_valley_on_r_alone_is_knitted_as_a_vertical_mountain():
 def test_raising_the_time_weight_moves_the_choice_to_fewer_hand_operations():
     # by the paper's method, where a tuck column on AG24 rows is tucked by hand
     opts = options(weights="r=1,time=20", yarns="intarsia")
-    ranking = rank(read_source(PATTERNS / "vertical-valley.svg", opts), opts)
+    ranking = rank(read_source(PATTERNS / "vertical-valley.svg", opts), opts, compile_drawing)
     by_r = rank(read_source(PATTERNS / "vertical-valley.svg", opts),
-                options(weights="r=1", yarns="intarsia"))
+                options(weights="r=1", yarns="intarsia"), compile_drawing)
     fast, folding = ranking.chosen, by_r.chosen
     assert folding.plan.burden().get("hand tucks", 0) > 0  # a tuck column on AG24 rows
     assert fast.manual() < folding.manual() and fast.seconds() < folding.seconds()
@@ -282,7 +282,7 @@ LONG = CreasePattern.from_segments(
 
 def test_an_orientation_that_does_not_fit_the_bed_is_never_chosen():
     opts = options(weights="r=1")
-    ranking = rank(read_source(LONG, opts), opts)
+    ranking = rank(read_source(LONG, opts), opts, compile_drawing)
     wide = [c for c in ranking.candidates if c.orientation.quarter_turns % 2 == 0]
     assert all(not c.usable and c.problem.startswith("does not fit") for c in wide)
     assert ranking.chosen.usable and ranking.chosen.orientation.quarter_turns % 2 == 1

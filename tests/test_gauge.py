@@ -3,7 +3,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from origaknit.errors import UsageError
-from origaknit.knit.gauge import Gauge, round_half_up
+from origaknit.gauge import Gauge, round_half_up
 
 
 @pytest.mark.parametrize(

@@ -429,9 +429,9 @@ def test_the_diff_picture_shows_was_and_now_and_keeps_units_whole(tmp_path):
 
     from PIL import Image
 
+    from origaknit.analysis.chart_diff import compare
     from origaknit.emit.diff_png import OUTLINE, render_diff_png
     from origaknit.emit.png import COLOURS, render_image
-    from origaknit.tools.chart_diff import compare
 
     was = origaknit.compile(BASE, GAUGE)
     rules = write(tmp_path, "alternate.yaml", "tuck: {needles: alternate}\n")

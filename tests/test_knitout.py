@@ -20,9 +20,9 @@ import pytest
 import origaknit
 from origaknit.emit.knitout import ROW_MARK, render_knitout
 from origaknit.errors import FitError, KnitoutError, OrigaknitError, UsageError
+from origaknit.gauge import Gauge
 from origaknit.knit import chart as C
 from origaknit.knit.chart import Chart
-from origaknit.knit.gauge import Gauge
 from origaknit.machine.vbed import VBed, known_vbeds, load_vbed
 
 from conftest import GAUGE, PATTERNS, fold_twin, svg_patterns

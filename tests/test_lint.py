@@ -37,7 +37,7 @@ def test_a_flat_foldable_vertex_passes_and_a_bent_one_fails_kawasaki():
 
 
 def test_size_and_threshold_checks():
-    from origaknit.knit.gauge import Gauge
+    from origaknit.gauge import Gauge
 
     p = square((10, 10, 11, 10, "M"), (0, 40, 100, 40, "V"), (0, 41, 100, 41, "M"),
                (0, 0, 100, 41.5, "M"), (20, 0, 20, 100, "U"))

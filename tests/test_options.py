@@ -58,8 +58,8 @@ def test_every_option_has_a_field_and_a_command_line_flag():
 def test_a_library_caller_gets_the_plans_refusal():
     import numpy as np
 
+    from origaknit.gauge import Gauge
     from origaknit.knit.chart import Chart
-    from origaknit.knit.gauge import Gauge
 
     rows = ["kkk", "ktk", "ktk", "ktk", "ktk", "kkk"][::-1]
     units = ["...", ".2.", ".1.", ".1.", ".1.", "..."][::-1]

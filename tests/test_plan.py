@@ -10,8 +10,8 @@ import yaml
 
 import origaknit
 from origaknit.emit.instructions import render_instructions
+from origaknit.gauge import Gauge
 from origaknit.knit.chart import Chart
-from origaknit.knit.gauge import Gauge
 from origaknit.machine.needles import Placement, needle_index
 from origaknit.machine.operations import Move
 from origaknit.machine.plan import PlanError, plan_layers

@@ -11,8 +11,8 @@ from PIL import Image
 import origaknit
 from origaknit.cli import main
 from origaknit.emit.cards import read_card_svg, render_card, render_needles_png
+from origaknit.gauge import Gauge
 from origaknit.knit.chart import Chart
-from origaknit.knit.gauge import Gauge
 from origaknit.machine.plan import build_plan as _build_plan
 from origaknit.machine.profile import load_card
 from origaknit.machine.selection import SelectionError, horizontal_period

@@ -229,7 +229,7 @@ def test_min_fusible_in_the_chart_json_the_report_and_the_plan(tmp_path):
     doc = json.loads(chart.to_json())
     assert doc["min_fusible"] == 3 and Chart.from_dict(doc).min_fusible == 3
     assert "min_fusible" not in json.loads(plain.to_json())  # the paper's chart unchanged
-    from origaknit.tools.report import predict
+    from origaknit.analysis.report import predict
 
     text = predict(chart, origaknit.CompileOptions(gauge=GAUGE, min_fusible=3)).to_markdown()
     assert "--min-fusible 3" in text

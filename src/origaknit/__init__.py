@@ -19,9 +19,9 @@ if TYPE_CHECKING:
     from .compiler import compile
     from .emit import write_outputs
     from .errors import OrigaknitError
+    from .gauge import Gauge
     from .io import read_pattern
     from .knit.chart import Chart, read_chart
-    from .knit.gauge import Gauge
     from .knit.rules import load_rules
     from .machine.plan import build_plan, plan_layers
     from .options import CompileOptions
@@ -31,7 +31,7 @@ _LAZY = {
     "compile": "compiler",
     "Chart": "knit.chart",
     "read_chart": "knit.chart",
-    "Gauge": "knit.gauge",
+    "Gauge": "gauge",
     "Crease": "pattern.model",
     "CreasePattern": "pattern.model",
     "OrigaknitError": "errors",

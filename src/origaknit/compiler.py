@@ -5,24 +5,41 @@ from __future__ import annotations
 import math
 import os
 import time
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from .errors import FitError, PatternError, bounded
+from .errors import FitError, PatternError, UsageError, bounded
+from .gauge import Gauge, implausible
 from .knit.chart import Chart, Join
-from .knit.gauge import Gauge, implausible
 from .knit.grid import MAX_ROWS, Grid
-from .knit.rules import Rules, load_rules
+from .knit.rules import load_rules, rules_for
 from .knit.stitching import narrow_fusible, stitch_layers
 from .machine.profile import Machine, load_machine
-from .options import CompileOptions
+from .options import CompileOptions, no_card_reader
 from .pattern.cleanup import clean
-from .pattern.model import CreasePattern, require_creases
+from .pattern.model import CreasePattern, Drawing, require_creases
 from .pattern.orientation import Orientation
 from .pattern.seams import check_seams, seam_indices
 from .pattern.sheet import Sheet, find_sheet
 from .pattern.sizing import sized
+
+
+def check_options(options: CompileOptions) -> None:
+    """Load what the options name (the rule file, the machine and v-bed profiles, the
+    colour convention), so a bad file or name is refused before any work."""
+    from .io.colors import load_convention
+    from .machine.vbed import load_vbed
+
+    options.require_gauge()
+    if isinstance(options.rules, str):
+        load_rules(options.rules)
+    machine = load_machine(options.machine)
+    load_convention(options.convention)
+    if "knitout" in options.formats:
+        load_vbed(options.vbed)
+    if "punchcard" in options.formats and not machine.punchcard_reader:
+        raise UsageError(no_card_reader(machine.name))
 
 
 def compile(  # noqa: A001 - the library's verb; shadowing the builtin is deliberate
@@ -56,9 +73,9 @@ def _compile(source: str | os.PathLike[str] | CreasePattern, options: CompileOpt
     drawing = read_source(source, options)
     clock.lap("read")
     if options.orient == "best":
-        from .tools.orient import choose
+        from .analysis.orient import choose
 
-        chart = choose(drawing, options).chart
+        chart = choose(drawing, options, compile_drawing).chart
         clock.lap("orient")
         return kept_or_warned(chart, drawing, options)  # type: ignore[arg-type]
     orientation = Orientation(int(options.orient or 0) // 90, options.flip)
@@ -66,15 +83,6 @@ def _compile(source: str | os.PathLike[str] | CreasePattern, options: CompileOpt
     chart = kept_or_warned(chart, drawing, options)
     clock.lap("fidelity")
     return chart
-
-
-@dataclass(frozen=True)
-class Drawing:
-    """A pattern as read, before any orientation: what each orientation is compiled from."""
-
-    pattern: CreasePattern
-    name: str  # the file name the chart records
-    label: str  # the path messages name
 
 
 def read_source(source: str | os.PathLike[str] | CreasePattern,
@@ -89,15 +97,6 @@ def read_source(source: str | os.PathLike[str] | CreasePattern,
     # as it is: its undecodable bytes become U+FFFD there
     name = os.fsencode(Path(source).name).decode("utf-8", "replace")
     return Drawing(pattern, name, str(source))
-
-
-def rules_for(options: CompileOptions) -> Rules:
-    """The rule table the options ask for (with ``--tuck`` laid over it)."""
-    rules = options.rules
-    table = rules if isinstance(rules, Rules) else load_rules(rules)
-    if options.tuck is not None:
-        table = replace(table, tuck_needles=options.tuck)
-    return table
 
 
 def compile_drawing(drawing: Drawing, options: CompileOptions, orientation: Orientation, *,
@@ -131,7 +130,7 @@ def compile_drawing(drawing: Drawing, options: CompileOptions, orientation: Orie
         layers = stitch_layers(pattern, sheet, grid, table, fusible=options.fusible)
         edges = [c for c in pattern.creases if c.assignment == "J"]
         seams = seam_indices(edges)
-        seam_warnings = check_seams(pattern, grid, seams)
+        seam_warnings = check_seams(pattern, (grid.cell_w, grid.cell_h), seams)
         clock.lap("rules")
     except (PatternError, FitError) as exc:
         exc.source = exc.source or label

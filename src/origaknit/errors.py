@@ -206,3 +206,8 @@ def read_document(path: str | Path, error: type[OrigaknitError], noun: str, max_
         raise error(f"is a device, a pipe or a socket, not a {noun}", source=where) from None
     except OSError as exc:
         raise error(f"cannot read: {exc.strerror}", source=where) from None
+
+
+class Terminated(BaseException):
+    """SIGTERM as an exception, so that a terminated run cleans up as Ctrl-C does (a
+    BaseException, as KeyboardInterrupt is: no ``except Exception`` swallows it)."""

@@ -12,13 +12,14 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from typing import TYPE_CHECKING, Any
 
-from .errors import OrigaknitError, UsageError, quoted
+from .errors import OrigaknitError, UsageError, clipped, quoted
+from .formats import PROPORTIONS, parse_formats
+from .gauge import Gauge
 
 if TYPE_CHECKING:
-    from .knit.gauge import Gauge
     from .knit.rules import Rules
 
 #: The machine profile compile and the plan use when none is named: the paper's set-up.
@@ -82,7 +83,7 @@ def _flag(value: Any) -> bool:
 
 
 def _gauge(value: Any) -> Gauge | None:
-    from .knit.gauge import Gauge
+    from .gauge import Gauge
 
     if value is None or isinstance(value, Gauge):
         return value
@@ -90,17 +91,14 @@ def _gauge(value: Any) -> Gauge | None:
 
 
 def _formats(value: Any) -> tuple[str, ...]:
-    from .emit.formats import parse_formats
-
     if isinstance(value, (list, tuple)):
         return parse_formats([_text(v) for v in value])
     return parse_formats(_text(value))
 
 
 def _rules(value: Any) -> str | Rules | None:
-    from .knit.rules import Rules
-
-    if value is None or isinstance(value, Rules):
+    """A rule file's path, or a rule table built in code (kept as it is)."""
+    if value is None or hasattr(value, "stitch_for"):
         return value
     return _text(value)
 
@@ -118,8 +116,6 @@ def _choice(*choices: str) -> Callable[[Any], str | None]:
 
 
 def _proportions(value: Any) -> str:
-    from .emit.formats import PROPORTIONS
-
     text = _text(value).strip().lower()
     if text not in PROPORTIONS:
         raise ValueError(f"must be {' or '.join(PROPORTIONS)}")
@@ -145,19 +141,82 @@ def _tension(value: Any) -> str | None:
     return text
 
 
+def needle_index(name: str) -> int:
+    """``"L3"`` -> -3, ``"R12"`` -> 12 (signed, no zero; left is negative)."""
+    text = name.strip().upper()
+    if len(text) < 2 or text[0] not in "LR" or not text[1:].isdigit() or int(text[1:]) == 0:
+        raise UsageError(f"needle {quoted(name)} is not L1..L100 or R1..R100")
+    number = int(text[1:])
+    return -number if text[0] == "L" else number
+
+
 def _needle(value: Any) -> str | None:
     if value is None:
         return None
-    from .machine.needles import needle_index
-
     text = _text(value)
     needle_index(text)
     return text
 
 
-def _weights(value: Any) -> Any:
-    from .tools.orient import Weights
+#: The weights' names as ``--weights`` spells them, and their attributes.
+WEIGHT_NAMES = {"r": "r", "min": "min_r", "weak": "weak", "time": "time"}
 
+
+@dataclass(frozen=True)
+class Weights:
+    """How much each term counts in an orientation's score (``--weights``; the score is
+    described in :mod:`origaknit.analysis.orient`)."""
+
+    r: float = 1.0
+    min_r: float = 0.5
+    weak: float = 0.2
+    time: float = 0.1
+
+    @classmethod
+    def parse(cls, value: str | Mapping[str, Any]) -> Weights:
+        """``"r=1,time=2"`` or ``{"r": 1, "time": 2}``; terms left out weigh 0, so
+        ``r=1`` scores on mean R alone."""
+        if isinstance(value, Mapping):
+            items = [(str(k), v) for k, v in value.items()]
+        elif isinstance(value, str):
+            items = []
+            for part in (p.strip() for p in value.split(",") if p.strip()):
+                name, sep, number = part.partition("=")
+                if not sep:
+                    raise UsageError(f"--weights: {clipped(part)!r} is not NAME=NUMBER "
+                                     "(e.g. r=1,min=0.5,weak=0.2,time=0.1)")
+                items.append((name.strip().lower(), number.strip()))
+        else:
+            raise UsageError("--weights must be text like r=1,time=0.5 or a mapping")
+        if not items:
+            raise UsageError("--weights names no term; give e.g. r=1,min=0.5,weak=0.2,time=0.1")
+        given: dict[str, float] = {}
+        for name, number in items:
+            if name not in WEIGHT_NAMES:
+                raise UsageError(f"--weights: unknown term {clipped(name)!r}; known: "
+                                 f"{', '.join(WEIGHT_NAMES)}")
+            try:
+                weight = float(number)
+            except (TypeError, ValueError):
+                raise UsageError(f"--weights: {name} must be a number, got "
+                                 f"{clipped(str(number))!r}") from None
+            if isinstance(number, bool) or not math.isfinite(weight) or weight < 0:
+                raise UsageError(f"--weights: {name} must be a number of 0 or more, got "
+                                 f"{clipped(str(number))!r}")
+            given[WEIGHT_NAMES[name]] = weight
+        return cls(**{f.name: given.get(f.name, 0.0) for f in fields(cls)})
+
+    def __str__(self) -> str:
+        return ",".join(f"{name}={getattr(self, attr):g}" for name, attr in WEIGHT_NAMES.items())
+
+    def score(self, mean_r: float | None, min_r: float | None, weak: int,
+              hours: float) -> float:
+        """The documented score; a term without a value (no characterised crease) counts 0."""
+        return (self.r * (mean_r or 0.0) + self.min_r * (min_r or 0.0) - self.weak * weak
+                - self.time * hours)
+
+
+def _weights(value: Any) -> Any:
     if value is None or isinstance(value, Weights):
         return value
     return Weights.parse(value)
@@ -222,8 +281,8 @@ class CompileOptions:
 
     Build it with keywords (``CompileOptions(gauge="3.2x4.1", fusible=False)``): values are
     converted and checked at once, so an object that exists is consistent. Loading the files
-    it names (rules, machine profile, colour convention) waits for :meth:`check`, or for the
-    compile that reads them.
+    it names (rules, machine profile, colour convention) waits for
+    :func:`origaknit.compiler.check_options`, or for the compile that reads them.
     """
 
     gauge: Gauge | None = None
@@ -306,24 +365,6 @@ class CompileOptions:
             raise UsageError("no gauge: give --gauge SxR (e.g. 3.2x4.1, from a swatch) or set "
                              "gauge in origaknit.yaml")
         return self.gauge
-
-    def check(self) -> None:
-        """Load what the options name, so a bad file or name is refused before any work."""
-        from .io.colors import load_convention
-        from .knit.rules import load_rules
-        from .machine.profile import load_machine
-
-        self.require_gauge()
-        if isinstance(self.rules, str):
-            load_rules(self.rules)
-        machine = load_machine(self.machine)
-        load_convention(self.convention)
-        if "knitout" in self.formats:
-            from .machine.vbed import load_vbed
-
-            load_vbed(self.vbed)
-        if "punchcard" in self.formats and not machine.punchcard_reader:
-            raise UsageError(no_card_reader(machine.name))
 
     def value(self, name: str) -> Any:
         """An option's value by its command-line name (``width-mm``)."""

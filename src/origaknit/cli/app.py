@@ -18,6 +18,7 @@ from typing import Any, NoReturn
 import click
 
 from .. import __version__
+from ..errors import Terminated
 
 CONTEXT = {"help_option_names": ["-h", "--help"], "max_content_width": 100}
 
@@ -49,10 +50,6 @@ def usage(message: str) -> Exception:
     from ..errors import UsageError
 
     return UsageError(message)
-
-
-class Terminated(BaseException):
-    """SIGTERM as an exception, so that a terminated run cleans up as Ctrl-C does."""
 
 
 def _terminate(signum: int, frame: Any) -> None:
@@ -205,6 +202,7 @@ def plan_jobs(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive
 
     A pattern file that does not exist is left to its compile, which says "no such file":
     a misspelt folder must not read as a missing gauge (its project file is not found)."""
+    from ..compiler import check_options
     from ..errors import OrigaknitError
     from ..options import from_names
     from .batch import plan
@@ -222,7 +220,7 @@ def plan_jobs(patterns: tuple[str, ...], cli_settings: dict[str, Any], recursive
             if not job.source.exists():
                 continue
             try:
-                job.options.check()
+                check_options(job.options)
             except OrigaknitError as exc:
                 if exc.exit_status == 2 and exc.source is None:
                     exc.source = str(job.source)

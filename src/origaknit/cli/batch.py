@@ -268,7 +268,7 @@ def _compile_and_write(job: Job, output_dir: str) -> Result:
 
 def chosen_formats(job: Job, written: Iterable[Path]) -> set[str]:
     """The formats among ``written`` (by their file suffixes)."""
-    from ..emit.formats import SUFFIXES
+    from ..formats import SUFFIXES
 
     names = {p.name for p in written}
     return {fmt for fmt, suffix in SUFFIXES.items() if f"{job.stem}{suffix}" in names}

@@ -93,7 +93,7 @@ def check_output_dir(output_dir: str) -> None:
     (``-o chart.json`` would make a folder of that name)."""
     from pathlib import Path
 
-    from ..emit.formats import SUFFIXES
+    from ..formats import SUFFIXES
     from ..io import PATTERN_FORMATS
 
     path = Path(output_dir)
@@ -108,8 +108,8 @@ def check_output_dir(output_dir: str) -> None:
 
 
 def _summary(result: Any) -> str:
+    from ..gauge import Gauge
     from ..knit.chart import size_text
-    from ..knit.gauge import Gauge
 
     counts = result.counts
     g = Gauge.parse(result.gauge)
@@ -143,7 +143,7 @@ def _timings(result: Any) -> str:
 
 
 def _table(results: list[Any], planned: int) -> str:
-    from ..knit.gauge import Gauge
+    from ..gauge import Gauge
 
     rows = [("file", "stitches x rows", "cm", "purl", "tuck", "twist", "fusible", "warnings",
              "status")]

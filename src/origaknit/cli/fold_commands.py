@@ -46,8 +46,8 @@ def report_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], recu
 
     Example: origaknit report patterns/preliminary-base.svg -g 3.2x4.1
     """
+    from ..analysis.report import predict
     from ..compiler import compile as compile_pattern
-    from ..tools.report import predict
 
     def work(job: Any) -> Any:
         chart = compile_pattern(job.source, options=job.options)
@@ -75,9 +75,9 @@ def orient_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], recu
 
     Example: origaknit orient patterns/vertical-valley.svg -g 3.2x4.1
     """
-    from ..compiler import read_source
+    from ..analysis.orient import rank
+    from ..compiler import compile_drawing, read_source
     from ..options import CompileOptions
-    from ..tools.orient import rank
 
     # the command line's own --orient, --flip and -f would be ignored: refuse them (a
     # project file's stay defaults for compile, and are not the user's words here)
@@ -91,7 +91,7 @@ def orient_command(patterns: tuple[str, ...], cli_settings: dict[str, Any], recu
     def work(job: Any) -> Any:
         # every orientation is ranked, whatever --orient and --flip say
         options = CompileOptions.of(job.options, orient="0", flip=False)
-        ranking = rank(read_source(job.source, options), options)
+        ranking = rank(read_source(job.source, options), options, compile_drawing)
         return job, ranking
 
     rankings, failed = _each(patterns, cli_settings, recursive, no_project, work)

@@ -107,7 +107,7 @@ class CheckWork:
                             "report": f"{job.source}: bad golden: {exc}; check --update "
                                       "rewrites it"}
             return result
-        from ..tools.chart_diff import compare
+        from ..analysis.chart_diff import compare
 
         diff = compare(was, chart)
         if diff.same:
@@ -133,8 +133,8 @@ class CheckWork:
         return result
 
     def _update(self, result: Result, chart: Chart, golden: Path) -> Result:
+        from ..analysis.chart_diff import compare
         from ..io.atomic import write_bytes
-        from ..tools.chart_diff import compare
 
         why = outside_reason(Path(self.golden_dir), golden_key(result.job))
         if why is not None:

@@ -28,9 +28,9 @@ from .app import (
 @click.option("--png", "png_path", metavar="FILE", help="Also write the changed cells as a PNG.")
 def diff_command(was: str, now: str, png_path: str | None) -> None:
     """Report the cells that differ from chart A to chart B (exit 1 if any)."""
+    from ..analysis.chart_diff import compare
     from ..errors import OrigaknitError
     from ..knit.chart import read_chart
-    from ..tools.chart_diff import compare
 
     try:
         diff = compare(read_chart(was), read_chart(now))
@@ -203,9 +203,9 @@ def explain_command(source: str, row: int, stitch: int, cli_settings: dict[str, 
 
     Example: origaknit explain patterns/preliminary-base.svg 31 25 -g 3.2x4.1
     """
-    from ..compiler import rules_for
     from ..errors import OrigaknitError
     from ..knit.chart import read_chart
+    from ..knit.rules import rules_for
     from ..tools.explain import explain_cell
     from .batch import compile_job, error_line
 

@@ -23,8 +23,7 @@ from dataclasses import dataclass, field
 from multiprocessing.connection import Connection, wait
 from typing import Any, Protocol
 
-from ..errors import OrigaknitError
-from .app import Terminated
+from ..errors import OrigaknitError, Terminated
 
 #: Seconds a stopped worker gets to clean up (finish or undo a write) before SIGKILL.
 GRACE = 5.0

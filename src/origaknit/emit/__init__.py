@@ -9,10 +9,10 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import OrigaknitError, clipped
+from ..formats import OPTIONAL, SUFFIXES, parse_formats
 from ..io.atomic import replace_all, write_bytes
 from ..knit.chart import Chart
 from ..options import CompileOptions
-from .formats import OPTIONAL, SUFFIXES, parse_formats
 
 
 class _Render:
@@ -38,7 +38,7 @@ class _Render:
 
     def report(self, chart: Chart) -> Any:
         if self._report is None:
-            from ..tools.report import predict
+            from ..analysis.report import predict
 
             self._report = predict(chart, self.options)
         return self._report

@@ -12,9 +12,9 @@ import io
 
 import numpy as np
 
+from ..analysis.chart_diff import ChartDiff
 from ..knit import chart as C
 from ..knit.chart import Chart
-from ..tools.chart_diff import ChartDiff
 
 #: The outline's colour, and how far unchanged cells fade towards white.
 OUTLINE = (230, 0, 200)

@@ -31,9 +31,9 @@ from .instructions import SIDE, knitting_steps
 from .png import COLOURS
 
 if TYPE_CHECKING:
+    from ..analysis.report import FoldReport
     from ..knit.chart import Chart
     from ..machine.plan import Pass, Plan
-    from ..tools.report import FoldReport
 
 FORMAT = "origaknit.knit-page"
 VERSION = 1

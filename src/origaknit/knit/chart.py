@@ -16,8 +16,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..errors import ChartFileError, OrigaknitError, clipped, quoted, read_document
+from ..gauge import Gauge
 from ..pattern.orientation import Orientation
-from .gauge import Gauge
 
 if TYPE_CHECKING:
     from .fidelity import Fidelity

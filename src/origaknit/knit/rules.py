@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache, lru_cache
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import RulesError, clipped, key_named, quoted
 from ..io.yaml_files import file_version, read_mapping, read_shipped
+
+if TYPE_CHECKING:
+    from ..options import CompileOptions
 
 ORIENTATIONS = ("horizontal", "vertical", "slash", "backslash")
 STRAIGHT_STITCHES = ("purl", "tuck", "none")
@@ -118,3 +121,13 @@ def _validate(table: dict[str, Any], where: str, name: str) -> Rules:
     if not (isinstance(clearance, int) and not isinstance(clearance, bool) and clearance >= 0):
         raise fail(f"fusible.wale_clearance is {quoted(clearance)}; choose a whole number >= 0")
     return Rules(tolerance, stitches, needles, step, clearance, name)
+
+
+def rules_for(options: CompileOptions) -> Rules:
+    """The rule table the options ask for (their rule file, or the built-in table, with
+    ``--tuck`` laid over it)."""
+    rules = options.rules
+    table = rules if isinstance(rules, Rules) else load_rules(rules)
+    if options.tuck is not None:
+        table = replace(table, tuck_needles=options.tuck)
+    return table

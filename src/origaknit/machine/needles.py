@@ -11,16 +11,8 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from ..errors import FitError, UsageError, quoted
-
-
-def needle_index(name: str) -> int:
-    """``"L3"`` -> -3, ``"R12"`` -> 12 (signed, no zero; left is negative)."""
-    text = name.strip().upper()
-    if len(text) < 2 or text[0] not in "LR" or not text[1:].isdigit() or int(text[1:]) == 0:
-        raise UsageError(f"needle {quoted(name)} is not L1..L100 or R1..R100")
-    number = int(text[1:])
-    return -number if text[0] == "L" else number
+from ..errors import FitError
+from ..options import needle_index
 
 
 def needle_name(index: int) -> str:

@@ -214,3 +214,12 @@ def no_creases(creases: Iterable[Crease], reading: Reading) -> str:
     hint = f"; {reading.hint}" if reading.hint else ""
     return (f"no creases found: nothing reads as a mountain, valley, flat or unassigned crease "
             f"({'; '.join(parts)}){hint}; for a plain gauge swatch, see `origaknit swatch`")
+
+
+@dataclass(frozen=True)
+class Drawing:
+    """A pattern as read, before any orientation: what each orientation is compiled from."""
+
+    pattern: CreasePattern
+    name: str  # the file name the chart records
+    label: str  # the path messages name

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import math
 
-from ..knit.grid import Grid
 from .model import Crease, CreasePattern
 
 #: Join edges whose lengths differ by less than this fraction, and whose directions differ by
@@ -62,10 +61,11 @@ def _crossings(edge: Crease, folds: list[Crease], tol: float) -> list[float]:
     return distinct
 
 
-def check_seams(pattern: CreasePattern, grid: Grid,
+def check_seams(pattern: CreasePattern, cell: tuple[float, float],
                 pairs: tuple[tuple[int, int], ...] | None = None) -> list[str]:
-    """Warnings for seams whose crease crossings do not meet at the gauge; ``pairs`` are the
-    seams as :func:`seam_indices` pairs the pattern's join edges (found here if not given)."""
+    """Warnings for seams whose crease crossings do not meet at the gauge, ``cell`` the stitch
+    grid's (width, height) in mm; ``pairs`` are the seams as :func:`seam_indices` pairs the
+    pattern's join edges (found here if not given)."""
     joins = [c for c in pattern.creases if c.assignment == "J"]
     if len(joins) < 2:
         return []
@@ -78,9 +78,9 @@ def check_seams(pattern: CreasePattern, grid: Grid,
     for a, b in ((joins[i], joins[j]) for i, j in pairs):
         angle = _angle(a)
         if abs(angle - 90) < 45:
-            unit, size = "row", grid.cell_h
+            unit, size = "row", cell[1]
         else:
-            unit, size = "stitch", grid.cell_w
+            unit, size = "stitch", cell[0]
         ta, tb = _crossings(a, folds, tol), _crossings(b, folds, tol)
         name = f"seam {a.source} / {b.source}"
         if len(ta) != len(tb):

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import OrigaknitError, PatternError
-from ..knit.gauge import Gauge
+from ..gauge import Gauge
 from ..knit.grid import Grid
 from ..knit.rules import load_rules
 from ..machine.profile import load_machine

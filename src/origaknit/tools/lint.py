@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import OrigaknitError, listed
-from ..knit.gauge import Gauge
+from ..gauge import Gauge
 from ..knit.rules import Rules, load_rules
 from ..knit.stitching import pair_name
 from ..options import DEFAULT_CONVENTION, DEFAULT_MACHINE

@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import UsageError
+from ..gauge import Gauge
 from ..knit import chart as C
 from ..knit.chart import Chart
-from ..knit.gauge import Gauge
 from ..pattern.model import CreasePattern
 
 #: The manual's tension swatch (pp. 1-2): 35 needles either side of 0, 20 + 2 + 60 + 2 + 20

@@ -1,14 +1,14 @@
 """The output formats by name: their file suffixes, and which may be left out.
 
-Kept apart from the renderers so that naming and checking formats (options, the CLI) loads
-nothing heavy.
+Kept apart from the renderers (:mod:`origaknit.emit`, whose registry of renderers is checked
+against this table) so that naming and checking formats (options, the CLI) loads no stage.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable
 
-from ..errors import UsageError, did_you_mean
+from .errors import UsageError, did_you_mean
 
 #: format name -> file suffix after the stem
 SUFFIXES: dict[str, str] = {

@@ -305,7 +305,7 @@ def predict(chart: Chart, options: CompileOptions | None = None, *,
             table: FoldTable | None = None) -> FoldReport:
     """The fold report of a compiled chart under the options it was compiled with (their
     rules, fusible setting and ``weak_below``)."""
-    from ..compiler import rules_for
+    from ..knit.rules import rules_for
     from ..options import CompileOptions
 
     options = options or CompileOptions()

@@ -6,7 +6,7 @@ import math
 import re
 from dataclasses import dataclass
 
-from ..errors import UsageError, quoted
+from .errors import UsageError, quoted
 
 _NUMBER = r"(\d+(?:\.\d+)?)"
 _GAUGE = re.compile(

@@ -14,80 +14,24 @@ score wins, ties going to the shorter time, then to the earlier in the table's o
 
 from __future__ import annotations
 
-import math
-from collections.abc import Mapping
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from ..errors import FitError, OrigaknitError, PatternError, UsageError, clipped
+from ..errors import FitError, OrigaknitError, PatternError, clipped
+from ..options import Weights
 from ..pattern.orientation import Orientation
 
 if TYPE_CHECKING:
-    import os
+    from collections.abc import Callable
 
-    from ..compiler import Drawing
     from ..knit.chart import Chart
     from ..machine.plan import Plan
     from ..options import CompileOptions
-    from ..pattern.model import CreasePattern
+    from ..pattern.model import Drawing
     from .report import FoldReport
 
-#: The weights' names as ``--weights`` spells them, and their attributes.
-WEIGHT_NAMES = {"r": "r", "min": "min_r", "weak": "weak", "time": "time"}
-
-
-@dataclass(frozen=True)
-class Weights:
-    """How much each term counts in an orientation's score (see the module's docstring)."""
-
-    r: float = 1.0
-    min_r: float = 0.5
-    weak: float = 0.2
-    time: float = 0.1
-
-    @classmethod
-    def parse(cls, value: str | Mapping[str, Any]) -> Weights:
-        """``"r=1,time=2"`` or ``{"r": 1, "time": 2}``; terms left out weigh 0, so
-        ``r=1`` scores on mean R alone."""
-        if isinstance(value, Mapping):
-            items = [(str(k), v) for k, v in value.items()]
-        elif isinstance(value, str):
-            items = []
-            for part in (p.strip() for p in value.split(",") if p.strip()):
-                name, sep, number = part.partition("=")
-                if not sep:
-                    raise UsageError(f"--weights: {clipped(part)!r} is not NAME=NUMBER "
-                                     "(e.g. r=1,min=0.5,weak=0.2,time=0.1)")
-                items.append((name.strip().lower(), number.strip()))
-        else:
-            raise UsageError("--weights must be text like r=1,time=0.5 or a mapping")
-        if not items:
-            raise UsageError("--weights names no term; give e.g. r=1,min=0.5,weak=0.2,time=0.1")
-        given: dict[str, float] = {}
-        for name, number in items:
-            if name not in WEIGHT_NAMES:
-                raise UsageError(f"--weights: unknown term {clipped(name)!r}; known: "
-                                 f"{', '.join(WEIGHT_NAMES)}")
-            try:
-                weight = float(number)
-            except (TypeError, ValueError):
-                raise UsageError(f"--weights: {name} must be a number, got "
-                                 f"{clipped(str(number))!r}") from None
-            if isinstance(number, bool) or not math.isfinite(weight) or weight < 0:
-                raise UsageError(f"--weights: {name} must be a number of 0 or more, got "
-                                 f"{clipped(str(number))!r}")
-            given[WEIGHT_NAMES[name]] = weight
-        return cls(**{f.name: given.get(f.name, 0.0) for f in fields(cls)})
-
-    def __str__(self) -> str:
-        return ",".join(f"{name}={getattr(self, attr):g}" for name, attr in WEIGHT_NAMES.items())
-
-    def score(self, mean_r: float | None, min_r: float | None, weak: int,
-              hours: float) -> float:
-        """The documented score; a term without a value (no characterised crease) counts 0."""
-        return (self.r * (mean_r or 0.0) + self.min_r * (min_r or 0.0) - self.weak * weak
-                - self.time * hours)
-
+    #: the compiler's: a drawing, its options and an orientation -> its chart
+    CompileOne = Callable[[Drawing, CompileOptions, Orientation], Chart]
 
 @dataclass(frozen=True)
 class Candidate:
@@ -197,15 +141,11 @@ def _duration(seconds: float) -> str:
     return f"{minutes // 60} h {minutes % 60:02d} min" if minutes >= 60 else f"{minutes} min"
 
 
-def rank(source: str | os.PathLike[str] | CreasePattern | Drawing,
-         options: CompileOptions) -> Ranking:
-    """Compile, plan and score ``source`` (a path, a pattern, or a pattern already read) in
-    each of the eight orientations."""
-    from ..compiler import Drawing, compile_drawing, read_source
+def rank(drawing: Drawing, options: CompileOptions, compile_drawing: CompileOne) -> Ranking:
+    """Compile (with ``compile_drawing``, the compiler's), plan and score a pattern already
+    read in each of the eight orientations."""
     from ..machine.plan import PlanError, build_plan
     from .report import predict
-
-    drawing = source if isinstance(source, Drawing) else read_source(source, options)
 
     weights = options.weights if isinstance(options.weights, Weights) else Weights()
     candidates = []
@@ -236,10 +176,10 @@ def rank(source: str | os.PathLike[str] | CreasePattern | Drawing,
                    float(options.weak_below), best)
 
 
-def choose(drawing: Drawing, options: CompileOptions) -> Candidate:
+def choose(drawing: Drawing, options: CompileOptions, compile_drawing: CompileOne) -> Candidate:
     """The best orientation's candidate (``--orient best``), or the reason none can be
     knitted (a :class:`FitError` when none fits the bed)."""
-    ranking = rank(drawing, options)
+    ranking = rank(drawing, options, compile_drawing)
     chosen = ranking.chosen
     if chosen is None:
         problems = [c.problem for c in ranking.candidates if c.problem]

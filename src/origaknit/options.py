@@ -36,7 +36,7 @@ DEFAULT_WEAK_BELOW = 1.3
 
 def _text(value: Any) -> str:
     if isinstance(value, os.PathLike):
-        return os.fspath(value)  # type: ignore[return-value]
+        return str(os.fspath(value))
     if not isinstance(value, (str, int, float)) or isinstance(value, bool):
         raise ValueError("must be text")
     return str(value)

@@ -203,8 +203,9 @@ def run_pool(jobs: list[Any], work: Work, *, workers: int,
                 limit = max(0.0, min(w.started + timeout for w in busy) - time.monotonic())
             wait([w.conn for w in busy] + [w.process.sentinel for w in busy], timeout=limit)
             for worker in busy:
-                index = worker.job
-                assert index is not None
+                job = worker.job
+                assert job is not None
+                index = job
                 if worker.conn.poll():
                     try:
                         answered, result = worker.conn.recv()

@@ -84,9 +84,9 @@ def swatch_command(output_dir: str, machine: str, tension: str | None,
         if samples:
             import origaknit
 
-            options = CompileOptions(gauge=gauge, machine=machine, tension=tension,
-                                     formats=("json", "png", "instructions"),
-                                     fusible=yarn == "main+fusible")
+            options = CompileOptions.of(None, gauge=gauge, machine=machine, tension=tension,
+                                        formats=("json", "png", "instructions"),
+                                        fusible=yarn == "main+fusible")
             for pattern in sample_patterns():
                 chart = origaknit.compile(pattern, options=options)
                 written += write_outputs(chart, out / "samples", pattern.name, options=options)

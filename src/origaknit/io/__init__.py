@@ -8,6 +8,7 @@ holding JSON is an old Crease Pattern Editor file, read as FOLD). Every reader r
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -44,7 +45,7 @@ def _check_magnitude(pattern: CreasePattern) -> None:
                            "any sensible scale; check the file's units")
 
 
-def read_pattern(path: str | Path, *, convention: str = "origaknit") -> CreasePattern:
+def read_pattern(path: str | os.PathLike[str], *, convention: str = "origaknit") -> CreasePattern:
     """Read a crease pattern, choosing the reader by file extension.
 
     ``convention`` (a preset name or a colour map ``.yaml`` path) applies to SVG only; the

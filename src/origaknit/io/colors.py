@@ -214,10 +214,10 @@ def _build(name: str, entry: Any, *, where: str) -> Convention:
         base = _builtin(parent)
 
     def letter(value: Any, key: str) -> str:
-        text = str(value).upper() if isinstance(value, str) else None
+        text = str(value).upper() if isinstance(value, str) else ""
         if text not in ASSIGNMENTS:
             raise fail(f"{key}: {quoted(value)} is not an assignment ({' '.join(ASSIGNMENTS)})")
-        return text  # type: ignore[return-value]
+        return text
 
     tolerance = entry.get("tolerance", base.tolerance if base else DEFAULT_TOLERANCE)
     if isinstance(tolerance, bool) or not isinstance(tolerance, (int, float)) \

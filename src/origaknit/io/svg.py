@@ -388,6 +388,7 @@ def _shape(elem: Element, tag: str, matrix: Affine, style: dict[str, str], ctx: 
                 return  # stroke none or transparent: not drawn
         # what the stroke says: its dash pattern (print) or its colour
         dashed = False
+        by_stroke: str | None
         if convention.dashes is not None:
             dashed = _is_dashed(style.get("stroke-dasharray"))
             by_stroke = convention.dashes[1] if dashed else convention.dashes[0]
@@ -564,10 +565,13 @@ def _root_matrix(root: Element, warnings: list[str]) -> tuple[Affine, str]:
         if width is None and height is None:
             width, height = vw * px, vh * px
         elif width is None:
-            width = height * vw / vh  # type: ignore[operator]
+            assert height is not None
+            width = height * vw / vh
         elif height is None:
             height = width * vh / vw
-        matrix = _fit(root, width, height)  # type: ignore[assignment]
+        fitted = _fit(root, width, height)
+        assert fitted is not None  # the viewBox is usable
+        matrix = fitted
     return matrix, _units(root, viewbox, float(matrix[0, 0]))
 
 
@@ -608,7 +612,7 @@ def parse_svg(data: bytes, *, name: str = "pattern.svg",
     style_text = "\n".join(
         "".join(el.itertext()) for el in root.iter() if local_name(el.tag) == "style"
     )
-    ids = {el.get("id"): el for el in root.iter() if el.get("id")}
+    ids = {str(el.get("id")): el for el in root.iter() if el.get("id")}
     chosen = load_convention(convention)
     sheet = parse_stylesheet(style_text, root)
     ctx = _Context(chosen, sheet, ids, [], {}, [], {}, root=root,

@@ -7,8 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import FitError, OrigaknitError
-from ..pattern.sheet import Sheet
 from ..gauge import Gauge, round_half_up
+from ..pattern.sheet import Sheet
 
 #: The tallest chart origaknit plans: 10,000 rows is about 24 m of fabric at 4 rows per cm.
 MAX_ROWS = 10_000

@@ -355,7 +355,7 @@ def _on_the_edge(pattern: CreasePattern, sheet: Sheet, fold_ids: np.ndarray,
     import shapely
 
     seg = xy[fold_ids] + np.array([sheet.xmin, sheet.ymin, sheet.xmin, sheet.ymin])
-    boundary = sheet.polygon.boundary  # type: ignore[attr-defined]
+    boundary = sheet.polygon.boundary
     tol = 1e-6 * max(sheet.width_mm, sheet.height_mm)
     samples = [seg[:, :2], (seg[:, :2] + seg[:, 2:]) / 2, seg[:, 2:]]
     along = np.ones(len(fold_ids), dtype=bool)
@@ -387,7 +387,9 @@ def _claimants(claims: _Claims, grid: Grid,
     """Every (cell, crease) claim on a crease cell, both cells of 2-cell units included, as
     sorted flat cell keys and their creases (unique pairs)."""
     H, W = grid.rows, grid.stitches
-    rows, cols, ids = [], [], []
+    rows: list[np.ndarray] = []
+    cols: list[np.ndarray] = []
+    ids: list[np.ndarray] = []
     for kind, (dr, dc) in (("purl", (0, 0)), ("plain", (0, 0)), ("tuck", (1, 0)),
                            (C.LEFT_TWIST, (0, 1)), (C.RIGHT_TWIST, (0, 1))):
         r, c, i = claims.get(kind)

@@ -8,6 +8,7 @@ outline (a tube pattern is bounded partly by join edges).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -23,7 +24,7 @@ SNAP_TOLERANCE = 1e-5
 class Sheet:
     """The sheet outline in pattern mm, and its bounding box (the chart's frame)."""
 
-    polygon: object  # shapely geometry (Polygon or MultiPolygon)
+    polygon: Any  # shapely geometry (Polygon or MultiPolygon), which has no type information
     xmin: float
     ymin: float
     width_mm: float

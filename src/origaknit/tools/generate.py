@@ -158,14 +158,15 @@ def _length(kind: str, name: str, value: object) -> float:
 
 def _angle(kind: str, name: str, value: object, low: float, high: float, *,
            open_interval: bool = False) -> float:
-    number = isinstance(value, (int, float, np.floating, np.integer)) \
-        and not isinstance(value, bool) and math.isfinite(value)
-    inside = number and (low < value < high if open_interval else low <= value <= high)
+    number = float(value) if isinstance(value, (int, float, np.floating, np.integer)) \
+        and not isinstance(value, bool) else math.nan
+    inside = math.isfinite(number) and (low < number < high if open_interval
+                                        else low <= number <= high)
     if not inside:
         span = (f"strictly between {low:g} and {high:g}" if open_interval
                 else f"between {low:g} and {high:g}")
         raise UsageError(f"{kind}: {name} must be {span} degrees, got {value!r}")
-    return float(value)
+    return number
 
 
 def _choice(kind: str, name: str, value: object, options: dict[str, str]) -> str:

@@ -12,10 +12,10 @@ vertical pleat lines drawn as one piece per band (these merge into one crease pe
 Each pipeline stage is timed on its own with ``time.perf_counter``, best and median of
 ``--repeat`` runs (default 5):
 
-* cleanup   ``origaknit.cleanup.clean`` (snap, extend, drop, merge collinear pieces)
-* sheet     ``origaknit.sheet.find_sheet``
-* grid      ``origaknit.grid.Grid.over``
-* rules     ``origaknit.stitching.stitch_layers`` (table from ``origaknit.rules.load_rules()``,
+* cleanup   ``origaknit.pattern.cleanup.clean`` (snap, extend, drop, merge collinear pieces)
+* sheet     ``origaknit.pattern.sheet.find_sheet``
+* grid      ``origaknit.knit.grid.Grid.over``
+* rules     ``origaknit.knit.stitching.stitch_layers`` (table from ``origaknit.knit.rules.load_rules()``,
   loaded once beforehand; loading it is timed as its own row)
 * chart     ``origaknit.compile`` on the in-memory pattern (all of the above plus the chart
   assembly; the assembly alone is derived as this minus the stages above)

@@ -1,4 +1,4 @@
-"""Readers: each turns one file format into a :class:`~origaknit.model.CreasePattern`.
+"""Readers: each turns one file format into a :class:`~origaknit.pattern.model.CreasePattern`.
 
 The reader is chosen by file extension; a reader may look at the content too (a ``.cp`` file
 holding JSON is an old Crease Pattern Editor file, read as FOLD). Every reader raises only

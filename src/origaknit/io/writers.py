@@ -1,4 +1,4 @@
-"""Writers: a :class:`~origaknit.model.CreasePattern` as SVG or FOLD text.
+"""Writers: a :class:`~origaknit.pattern.model.CreasePattern` as SVG or FOLD text.
 
 Both are canonical (fixed number format, fixed order, no dates), so a generated file is the
 same bytes every time and diffs cleanly. Both read back through origaknit's own readers to the

@@ -1,7 +1,7 @@
 """Crease-pattern generators: the paper's tessellations, its kaleidocycle and the samples.
 
 Each generator is a pure function of keyword parameters (lengths in mm, angles in degrees) that
-returns a :class:`~origaknit.model.CreasePattern` in the model's frame (mm, y up, lower-left
+returns a :class:`~origaknit.pattern.model.CreasePattern` in the model's frame (mm, y up, lower-left
 corner at the origin). Every crease ends at a vertex of the pattern: outline edges are split
 wherever a crease meets them and creases wherever another ends on them, so that the pattern is
 a planar graph a FOLD file can carry as it is, and vertex rules (Maekawa, Kawasaki) can be

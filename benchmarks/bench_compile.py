@@ -15,8 +15,9 @@ Each pipeline stage is timed on its own with ``time.perf_counter``, best and med
 * cleanup   ``origaknit.pattern.cleanup.clean`` (snap, extend, drop, merge collinear pieces)
 * sheet     ``origaknit.pattern.sheet.find_sheet``
 * grid      ``origaknit.knit.grid.Grid.over``
-* rules     ``origaknit.knit.stitching.stitch_layers`` (table from ``origaknit.knit.rules.load_rules()``,
-  loaded once beforehand; loading it is timed as its own row)
+* rules     ``origaknit.knit.stitching.stitch_layers`` (table from
+  ``origaknit.knit.rules.load_rules()``, loaded once beforehand; loading it is timed as its
+  own row)
 * chart     ``origaknit.compile`` on the in-memory pattern (all of the above plus the chart
   assembly; the assembly alone is derived as this minus the stages above)
 * JSON      ``Chart.to_json``

@@ -269,8 +269,9 @@ class _Writer:
                    f"the swatch's {dial} not given: knit the gauge swatch first (the rows give "
                    "each dial from the swatch's)")
         if self.swatch:
-            dial = (f"knit it at Stitch Dial {plan.tension} and note it" if plan.tension else
-                    "note the Stitch Dial you knit it at")
+            word = machine.word("stitch_dial")
+            dial = (f"knit it at {word} {plan.tension} and note it" if plan.tension else
+                    f"note the {word} you knit it at")
             out.append(f"- **Gauge:** to be measured on this swatch (see Measuring the gauge); "
                        f"{dial}")
         else:
@@ -319,9 +320,10 @@ class _Writer:
         plan = self.plan
         if not (plan.chart.yarns == "f").any():
             return []
+        intarsia = self.carriage_name("intarsia").removesuffix(" intarsia carriage")
         words = {"intarsia": "intarsia, a ball for every block of a row (the paper's)",
-                 "plated": "plated on the AG24: one main strand across the row, a fusible "
-                           "strand over each panel block in the same hooks",
+                 "plated": f"plated on the {intarsia}: one main strand across the row, a "
+                           "fusible strand over each panel block in the same hooks",
                  "laid-in": "laid in on the main carriage: the main yarn in the feeder, a "
                             "fusible strand laid in the hooks of each panel block's needles "
                             "at D"}
@@ -422,7 +424,8 @@ class _Writer:
             return [f"knit the gauge swatches first (`origaknit swatch` writes their plans, "
                     "as the manual's tension swatch, pp. 1-2: 70 needles and 104 rows, "
                     "measured over 40 stitches and 60 rows): the panel swatch in main + "
-                    "fusible on the AG24 intarsia carriage, the crease swatch in main yarn on "
+                    f"fusible on the {self.carriage_name('intarsia')}, the crease swatch in main "
+                    "yarn on "
                     f"the main carriage; each row here gives its {dial} as the panel "
                     f"swatch's plus or minus steps. If the panel swatch does not measure the "
                     "gauge this plan was made for, compile again with the gauge it measures, "
@@ -529,8 +532,8 @@ class _Writer:
                         f"`{stem}.{route.output}.png`"
                     target += self.not_written(route.output)
                     out.append(f"- **{route.name}** ({target}): {route.text}{rflag}{source}.")
-                    if route.name == "Ctrl+Knit":
-                        out.extend(self._ctrl_knit_colour())
+                    if route.top_left_unselected:
+                        out.extend(self._top_left_colour(route.name))
                 out.extend(self._unavailable_routes())
                 setups = [p.row for p in plan.passes for op in p.operations
                           if op.kind == "selection_setup"]
@@ -574,11 +577,9 @@ class _Writer:
             out.append(f"- {route.text[0].upper()}{route.text[1:]}{flag}{source}.")
         return out
 
-    def _ctrl_knit_colour(self) -> list[str]:
-        """Ctrl+Knit takes the top-left pixel's colour as "not selected": say whether this
-        image needs its invert option."""
-        if not any(r.name == "Ctrl+Knit" for r in self.machine.routes):
-            return []
+    def _top_left_colour(self, route: str) -> list[str]:
+        """A route that takes the top-left pixel's colour as "not selected" (the profile
+        says which): whether this image needs its invert option."""
         from ..machine.selection import SelectionError, selection_image
 
         try:
@@ -589,9 +590,9 @@ class _Writer:
             return []
         black = bool(layout.grid[0, 0])
         if black:
-            return ["  - This image's top-left pixel is black, which Ctrl+Knit would take as "
+            return [f"  - This image's top-left pixel is black, which {route} would take as "
                     "\"not selected\": switch its invert option on."]
-        return ["  - This image's top-left pixel is white, so Ctrl+Knit reads black as "
+        return [f"  - This image's top-left pixel is white, so {route} reads black as "
                 "selected: leave its invert option off."]
 
     # -- balls and the start -------------------------------------------------------------------

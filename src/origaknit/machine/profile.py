@@ -137,6 +137,9 @@ class Route:
     text: str
     verified: bool
     source: str = ""
+    #: it takes the image's top-left pixel colour as "not selected" (so the instructions say
+    #: whether this image needs its invert option)
+    top_left_unselected: bool = False
 
 
 @dataclass(frozen=True)
@@ -400,7 +403,8 @@ def _build(key: str, data: dict[str, Any]) -> Machine:
         raise ValueError(f"methods missing: {', '.join(missing)}")
     patterning = str(data.get("patterning", "none"))
     routes = tuple(Route(str(r["name"]), str(r["output"]), " ".join(str(r["text"]).split()),
-                         bool(r.get("verified")), " ".join(str(r.get("source", "")).split()))
+                         bool(r.get("verified")), " ".join(str(r.get("source", "")).split()),
+                         bool(r.get("top_left_unselected", False)))
                    for r in data.get("routes") or [])
     unavailable = tuple(UnavailableRoute(str(r["name"]), " ".join(str(r["text"]).split()),
                                          bool(r.get("verified")),

@@ -53,6 +53,7 @@ routes:
     source: >-
       ctrlknit
     verified: true
+    top_left_unselected: true   # the same source                                        [sure]
   - name: EC1 mylar sheet
     output: ec1
     text: >-

@@ -125,7 +125,8 @@ def test_a_failing_emitter_leaves_nothing(base, tmp_path, monkeypatch):
     def broken(chart, ctx):
         raise RuntimeError("disk on fire")
 
-    monkeypatch.setitem(emit.RENDERERS, "png", broken)
+    original = emit.renderer
+    monkeypatch.setattr(emit, "renderer", lambda name: broken if name == "png" else original(name))
     with pytest.raises(RuntimeError):
         write_outputs(base, tmp_path, "base", ["json", "png"])
     assert list(tmp_path.iterdir()) == []

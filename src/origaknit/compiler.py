@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import FitError, PatternError, UsageError, bounded
+from .formats import REGISTRY
 from .gauge import Gauge, implausible
 from .knit.chart import Chart, Join
 from .knit.grid import MAX_ROWS, Grid
@@ -36,7 +37,7 @@ def check_options(options: CompileOptions) -> None:
         load_rules(options.rules)
     machine = load_machine(options.machine)
     load_convention(options.convention)
-    if "knitout" in options.formats:
+    if any("vbed" in REGISTRY[f].needs for f in options.formats if f in REGISTRY):
         load_vbed(options.vbed)
     if "punchcard" in options.formats and not machine.punchcard_reader:
         raise UsageError(no_card_reader(machine.name))

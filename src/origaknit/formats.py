@@ -7,40 +7,79 @@ against this table) so that naming and checking formats (options, the CLI) loads
 from __future__ import annotations
 
 from collections.abc import Iterable
+from dataclasses import dataclass
 
 from .errors import UsageError, did_you_mean
 
+
+@dataclass(frozen=True)
+class Format:
+    """One output format: its name (``-f NAME``), its file's suffix after the stem, the
+    renderer that writes it (``module:function`` in :mod:`origaknit.emit`, taking the chart
+    and the compile's job), what it needs beyond the chart, and what ``--help`` says of it."""
+
+    name: str
+    suffix: str
+    renderer: str
+    help: str
+    #: "plan" (the machine plan), "report" (the fold report), "vbed" (a v-bed profile)
+    needs: tuple[str, ...] = ()
+    #: written whenever this other format is (it has no name of its own to ask for)
+    companion_of: str | None = None
+    #: a pattern may not be able to make it (no tuck rows, no repeat): skipped with a note,
+    #: the others still written
+    optional: bool = False
+
+
+#: Every output format, in the order files are listed; the one registry the options, the CLI's
+#: help and the renderers read.
+FORMATS: tuple[Format, ...] = (
+    Format("json", ".chart.json", "text:chart_json", "chart JSON"),
+    Format("txt", ".chart.txt", "text:chart_text", "chart as text"),
+    Format("png", ".chart.png", "png:chart_png", "chart picture"),
+    Format("instructions", ".instructions.md", "instructions:instructions_file",
+           "knitting plan in Markdown", needs=("plan",)),
+    Format("plan", ".plan.json", "instructions:plan_file", "plan.json",
+           needs=("plan",)),
+    Format("preview", ".preview.png", "preview:preview_file", "fabric preview"),
+    Format("needles", ".needles.png", "cards:needles_file",
+           "electronic selection image", needs=("plan",), optional=True),
+    Format("punchcard", ".punchcard.svg", "cards:punchcard_file", "24-stitch punchcard",
+           needs=("plan",), optional=True),
+    Format("punchcard-txt", ".punchcard.txt", "cards:punchcard_text", "", needs=("plan",),
+           companion_of="punchcard", optional=True),
+    Format("ec1", ".ec1.svg", "cards:ec1_file", "EC1 mylar sheet", needs=("plan",),
+           optional=True),
+    Format("knitout", ".k", "knitout:knitout_file", "v-bed knitout", needs=("vbed",)),
+    Format("report", ".report.md", "report:report_markdown", "fold report",
+           needs=("report",)),
+    Format("report-json", ".report.json", "report:report_json", "", needs=("report",),
+           companion_of="report"),
+    Format("html", ".knit.html", "page:page_file", "knitting page",
+           needs=("plan", "report")),
+)
+REGISTRY: dict[str, Format] = {f.name: f for f in FORMATS}
 #: format name -> file suffix after the stem
-SUFFIXES: dict[str, str] = {
-    "json": ".chart.json",
-    "txt": ".chart.txt",
-    "png": ".chart.png",
-    "instructions": ".instructions.md",
-    "plan": ".plan.json",
-    "preview": ".preview.png",
-    "needles": ".needles.png",
-    "punchcard": ".punchcard.svg",
-    "punchcard-txt": ".punchcard.txt",
-    "ec1": ".ec1.svg",
-    "knitout": ".k",
-    "report": ".report.md",
-    "report-json": ".report.json",
-    "html": ".knit.html",
-}
+SUFFIXES: dict[str, str] = {f.name: f.suffix for f in FORMATS}
 #: ``--png-proportions``: square cells (easy to count), or cells as wide and tall as a stitch
 #: and a row at the gauge, which draws the piece as it comes off the machine
 PROPORTIONS = ("square", "gauge")
 #: formats that always come with another file
-COMPANIONS: dict[str, tuple[str, ...]] = {"punchcard": ("punchcard-txt",),
-                                          "report": ("report-json",)}
-#: formats a pattern may not be able to make (no tuck rows, no repeat): skipped with a note,
-#: the others are still written
-OPTIONAL = ("needles", "punchcard", "punchcard-txt", "ec1")
+COMPANIONS: dict[str, tuple[str, ...]] = {
+    f.name: tuple(c.name for c in FORMATS if c.companion_of == f.name)
+    for f in FORMATS if any(c.companion_of == f.name for c in FORMATS)}
+#: formats a pattern may not be able to make
+OPTIONAL = tuple(f.name for f in FORMATS if f.optional)
 
 
 def public_formats() -> list[str]:
     """The names a user may ask for (companions come along by themselves)."""
-    return [f for f in SUFFIXES if not any(f in c for c in COMPANIONS.values())]
+    return [f.name for f in FORMATS if f.companion_of is None]
+
+
+def formats_help() -> str:
+    """What ``-f`` offers, for ``--help``: each name with a few words."""
+    return "; ".join(f"{f.name} ({f.help})" for f in FORMATS if f.companion_of is None)
 
 
 def parse_formats(text: str | Iterable[str]) -> tuple[str, ...]:

@@ -19,6 +19,8 @@ import click
 
 from .. import __version__
 from ..errors import Terminated
+from ..formats import formats_help
+from ..options import DEFAULT_FORMATS
 
 CONTEXT = {"help_option_names": ["-h", "--help"], "max_content_width": 100}
 
@@ -110,9 +112,8 @@ def compile_options(command: Callable[..., Any]) -> Callable[..., Any]:
                      help="Stitches x rows per cm of relaxed plain knitting (3.2x4.1), or per "
                           "10 cm (32x41/10cm)."),
         click.option("-f", "--format", metavar="LIST", multiple=True,
-                     help="Comma-separated outputs: json, txt, png, preview, instructions, "
-                          "plan, needles, ec1, punchcard, knitout, report; repeat -f to "
-                          "add more  [default: json,txt,png]"),
+                     help=f"Comma-separated outputs: {formats_help()}; repeat -f to add more  "
+                          f"[default: {','.join(DEFAULT_FORMATS)}]"),
         click.option("--rules", metavar="FILE",
                      help="A YAML rule table laid over the built-in one (see the README)."),
         click.option("--width-mm", type=float, metavar="MM",

@@ -5,133 +5,30 @@ from __future__ import annotations
 import os
 import time
 from collections.abc import Callable, Iterable
+from importlib import import_module
 from pathlib import Path
-from typing import Any
 
 from ..errors import OrigaknitError, clipped
-from ..formats import OPTIONAL, SUFFIXES, parse_formats
+from ..formats import OPTIONAL, REGISTRY, SUFFIXES, parse_formats
 from ..io.atomic import replace_all, write_bytes
 from ..knit.chart import Chart
 from ..options import CompileOptions
+from .job import RenderJob
+
+#: the renderer behind a format's name, each looked up (and its module imported) on first use
+_renderers: dict[str, Callable[[Chart, RenderJob], bytes]] = {}
 
 
-class _Render:
-    """One compile's outputs: the options they read, and the plan, built once and shared."""
-
-    def __init__(self, options: CompileOptions) -> None:
-        self.options = options
-        self._plan: Any = None
-        self._report: Any = None
-        #: the plan's feasibility warnings, for the summary
-        self.notes: list[str] = []
-        #: selection outputs the instructions name that were not written: format -> why
-        self.unwritten: dict[str, str] = {}
-
-    def plan(self, chart: Chart) -> Any:
-        if self._plan is None:
-            from ..machine.plan import build_plan
-            from .instructions import check_lines
-
-            self._plan = build_plan(chart, options=self.options)
-            self.notes = [f"plan: {line}" for line in check_lines(self._plan.checks)]
-        return self._plan
-
-    def report(self, chart: Chart) -> Any:
-        if self._report is None:
-            from ..analysis.report import predict
-
-            self._report = predict(chart, self.options)
-        return self._report
+def renderer(name: str) -> Callable[[Chart, RenderJob], bytes]:
+    """The function that writes format ``name``, as the registry
+    (:data:`origaknit.formats.FORMATS`) names it."""
+    if name not in _renderers:
+        module, function = REGISTRY[name].renderer.split(":")
+        _renderers[name] = getattr(import_module(f".{module}", __name__), function)
+    return _renderers[name]
 
 
-def _json(chart: Chart, job: _Render) -> bytes:
-    return chart.to_json().encode("utf-8")
-
-
-def _txt(chart: Chart, job: _Render) -> bytes:
-    from .text import render_text
-
-    return render_text(chart).encode("utf-8")
-
-
-def _png(chart: Chart, job: _Render) -> bytes:
-    from .png import render_png
-
-    return render_png(chart, options=job.options)
-
-
-def _instructions(chart: Chart, job: _Render) -> bytes:
-    from .instructions import render_instructions
-
-    return render_instructions(job.plan(chart), unwritten=job.unwritten).encode("utf-8")
-
-
-def _plan(chart: Chart, job: _Render) -> bytes:
-    return job.plan(chart).to_json().encode("utf-8")
-
-
-def _preview(chart: Chart, job: _Render) -> bytes:
-    from .preview import render_preview
-
-    return render_preview(chart, job.options)
-
-
-def _needles(chart: Chart, job: _Render) -> bytes:
-    from .cards import render_needles_png
-
-    return render_needles_png(job.plan(chart), invert=job.options.selection_invert,
-                              mirror=job.options.selection_mirror)
-
-
-def _knitout(chart: Chart, job: _Render) -> bytes:
-    from .knitout import render_knitout
-
-    return render_knitout(chart, job.options.vbed)
-
-
-def _page(chart: Chart, job: _Render) -> bytes:
-    from .page import render_page
-
-    return render_page(job.plan(chart), job.report(chart), job.unwritten)
-
-
-def _report(as_json: bool) -> Callable[[Chart, _Render], bytes]:
-    def render(chart: Chart, job: _Render) -> bytes:
-        report = job.report(chart)
-        return (report.to_json() if as_json else report.to_markdown()).encode("utf-8")
-
-    return render
-
-
-def _card(kind: str, text: bool) -> Callable[[Chart, _Render], bytes]:
-    def render(chart: Chart, job: _Render) -> bytes:
-        from .cards import render_card
-
-        return render_card(job.plan(chart), kind, text=text)
-
-    return render
-
-
-#: format name -> renderer (suffixes in :mod:`.formats`)
-RENDERERS: dict[str, Callable[[Chart, _Render], bytes]] = {
-    "json": _json,
-    "txt": _txt,
-    "png": _png,
-    "instructions": _instructions,
-    "plan": _plan,
-    "preview": _preview,
-    "needles": _needles,
-    "punchcard": _card("punchcard", text=False),
-    "punchcard-txt": _card("punchcard", text=True),
-    "ec1": _card("ec1", text=False),
-    "knitout": _knitout,
-    "report": _report(as_json=False),
-    "report-json": _report(as_json=True),
-    "html": _page,
-}
-
-
-def with_referred(chart: Chart, job: _Render, chosen: tuple[str, ...]) -> tuple[str, ...]:
+def with_referred(chart: Chart, job: RenderJob, chosen: tuple[str, ...]) -> tuple[str, ...]:
     """``chosen`` and the selection outputs the instructions (and the knitting page) name:
     the needles image and the EC1 sheet, or the punchcard, when the plan's tuck rows read a
     selection, so that the page and the files it names are written together."""
@@ -163,7 +60,7 @@ def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
     options = options or CompileOptions()
     chosen = parse_formats(formats) if formats is not None else options.formats
     out = Path(out_dir)
-    job = _Render(options)
+    job = RenderJob(options)
     asked = set(chosen)
     if {"instructions", "html"} & set(chosen):
         chosen = with_referred(chart, job, chosen)
@@ -173,7 +70,7 @@ def write_outputs(chart: Chart, out_dir: str | Path, stem: str,
     for fmt in sorted(chosen, key=lambda f: f in ("instructions", "html")):
         start = time.perf_counter()
         try:
-            rendered[fmt] = RENDERERS[fmt](chart, job)
+            rendered[fmt] = renderer(fmt)(chart, job)
         except OrigaknitError as exc:
             # imported only when a renderer refuses: the selection module loads the planner
             from ..machine.selection import SelectionError
@@ -235,4 +132,5 @@ def _check_name_lengths(out: Path, stem: str, targets: Iterable[Path]) -> None:
                          "bytes before its suffix")
 
 
-__all__ = ["RENDERERS", "output_paths", "parse_formats", "write_bytes", "write_outputs"]
+__all__ = ["RenderJob", "output_paths", "parse_formats", "renderer", "write_bytes",
+           "write_outputs"]

@@ -4,12 +4,17 @@ for printing (with the reader that turns a card SVG back into its grid, for test
 from __future__ import annotations
 
 import io
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..machine.plan import Plan
 from ..machine.profile import Card, load_card
 from ..machine.selection import Layout, card_layout, selection_image
+
+if TYPE_CHECKING:
+    from ..knit.chart import Chart
+    from .job import RenderJob
 
 
 def render_needles_png(plan: Plan, *, invert: bool = False, mirror: bool = False) -> bytes:
@@ -170,3 +175,24 @@ def _f(value: float) -> str:
 
 def _esc(text: str) -> str:
     return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+
+
+def needles_file(chart: Chart, job: RenderJob) -> bytes:
+    """``-f needles``: the selection image, inverted or mirrored as the options say."""
+    return render_needles_png(job.plan(chart), invert=job.options.selection_invert,
+                              mirror=job.options.selection_mirror)
+
+
+def punchcard_file(chart: Chart, job: RenderJob) -> bytes:
+    """``-f punchcard``: the card to punch."""
+    return render_card(job.plan(chart), "punchcard", text=False)
+
+
+def punchcard_text(chart: Chart, job: RenderJob) -> bytes:
+    """The punchcard's companion: the same card as text."""
+    return render_card(job.plan(chart), "punchcard", text=True)
+
+
+def ec1_file(chart: Chart, job: RenderJob) -> bytes:
+    """``-f ec1``: the EC1 mylar sheet."""
+    return render_card(job.plan(chart), "ec1", text=False)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import listed
 from ..knit.chart import describe_join
@@ -31,6 +31,10 @@ from ..machine.operations import (
     Tuck,
 )
 from ..machine.plan import YARN_WORDS, Pass, Plan
+
+if TYPE_CHECKING:
+    from ..knit.chart import Chart
+    from .job import RenderJob
 
 SIDE = {"right": "COR", "left": "COL"}
 FLAG = "[unverified: swatch first]"
@@ -972,3 +976,13 @@ class _Writer:
         elif abs(s1 - s2) < 1e-6 and abs(s1 - chart.width) < 1e-6:
             text += f", needle {self.plan.needle(chart.width - 1)}"
         return text
+
+
+def instructions_file(chart: Chart, job: RenderJob) -> bytes:
+    """``-f instructions``: the plan for people, naming the selection files not written."""
+    return render_instructions(job.plan(chart), unwritten=job.unwritten).encode("utf-8")
+
+
+def plan_file(chart: Chart, job: RenderJob) -> bytes:
+    """``-f plan``: plan.json."""
+    return str(job.plan(chart).to_json()).encode("utf-8")

@@ -8,12 +8,17 @@ carrier holds.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from .. import __version__
 from ..knit import chart as C
 from ..knit.chart import Chart, describe_join
 from ..machine.planner import planner_for
 from ..machine.vbed import VBed, load_vbed
 from ..machine.vbed_plan import ROW_MARK, VbedPlan, VbedPlanner
+
+if TYPE_CHECKING:
+    from .job import RenderJob
 
 __all__ = ["ROW_MARK", "render_knitout"]
 
@@ -89,3 +94,8 @@ def _carrier_notes(plan: VbedPlan) -> list[str]:
                      f"stitch was more than {plan.bed.max_float} needles away): weave in the "
                      "tails")
     return notes
+
+
+def knitout_file(chart: Chart, job: RenderJob) -> bytes:
+    """``-f knitout``, for the options' v-bed profile."""
+    return render_knitout(chart, job.options.vbed)

@@ -34,6 +34,7 @@ if TYPE_CHECKING:
     from ..analysis.report import FoldReport
     from ..knit.chart import Chart
     from ..machine.plan import Pass, Plan
+    from .job import RenderJob
 
 FORMAT = "origaknit.knit-page"
 VERSION = 1
@@ -278,3 +279,8 @@ def _html_lines(lines: list[str]) -> str:
     flush_table()
     close(0)
     return "".join(out)
+
+
+def page_file(chart: Chart, job: RenderJob) -> bytes:
+    """``-f html``: the knitting page of the compile's plan and fold report."""
+    return render_page(job.plan(chart), job.report(chart), job.unwritten)

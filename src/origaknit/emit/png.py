@@ -27,6 +27,7 @@ from ..knit.chart import Chart, size_text
 if TYPE_CHECKING:
     from ..machine.needles import Placement
     from ..options import CompileOptions
+    from .job import RenderJob
 
 #: The paper's Figure 4 colours, plus a neutral for cells outside the sheet.
 COLOURS = {
@@ -333,3 +334,8 @@ def _render(chart: Chart, note: str | None,
     canvas.putpalette([v for colour in PALETTE for v in colour])
     layout = (x0, y0, cw, w, h) if cw == ch else (x0, y0, cw, w, h, ch)
     return canvas, layout
+
+
+def chart_png(chart: Chart, job: RenderJob) -> bytes:
+    """``-f png``."""
+    return render_png(chart, options=job.options)

@@ -19,6 +19,7 @@ from .png import INK, PAPER, font, render_image
 
 if TYPE_CHECKING:
     from ..options import CompileOptions
+    from .job import RenderJob
 
 STYLE = {  # assignment -> (colour, dashed, width factor)
     "M": ((220, 30, 30), False, 1.0),
@@ -128,3 +129,8 @@ def _dashed(draw: ImageDraw.ImageDraw, a: tuple[float, float], b: tuple[float, f
         draw.line([(a[0] + (b[0] - a[0]) * t0, a[1] + (b[1] - a[1]) * t0),
                    (a[0] + (b[0] - a[0]) * t1, a[1] + (b[1] - a[1]) * t1)],
                   fill=colour, width=width)
+
+
+def preview_file(chart: Chart, job: RenderJob) -> bytes:
+    """``-f preview``."""
+    return render_preview(chart, job.options)

@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..knit import chart as C
 from ..knit.chart import Chart, describe_join, rows_text, size_text
+
+if TYPE_CHECKING:
+    from .job import RenderJob
 
 #: (glyph, meaning) in key order. Upper case marks the first cell of a 2-cell unit.
 GLYPHS = (
@@ -73,3 +78,13 @@ def render_text(chart: Chart) -> str:
         lines.append("warnings:")
         lines.extend(f"  {warning}" for warning in chart.warnings)
     return "\n".join(lines) + "\n"
+
+
+def chart_json(chart: Chart, job: RenderJob) -> bytes:
+    """``-f json``: the chart document (:meth:`Chart.to_json`)."""
+    return chart.to_json().encode("utf-8")
+
+
+def chart_text(chart: Chart, job: RenderJob) -> bytes:
+    """``-f txt``."""
+    return render_text(chart).encode("utf-8")

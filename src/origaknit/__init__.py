@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 if TYPE_CHECKING:
-    from .compiler import compile
+    from .compiler import compile, orientations
     from .emit import write_outputs
     from .errors import OrigaknitError
     from .gauge import Gauge
@@ -29,6 +29,7 @@ if TYPE_CHECKING:
 
 _LAZY = {
     "compile": "compiler",
+    "orientations": "compiler",
     "Chart": "knit.chart",
     "read_chart": "knit.chart",
     "Gauge": "gauge",
@@ -44,9 +45,9 @@ _LAZY = {
 }
 
 __all__ = [
-    "__version__", "compile", "Chart", "read_chart", "Gauge", "Crease", "CreasePattern",
-    "OrigaknitError", "read_pattern", "load_rules", "write_outputs", "CompileOptions",
-    "build_plan", "plan_layers",
+    "__version__", "compile", "orientations", "Chart", "read_chart", "Gauge", "Crease",
+    "CreasePattern", "OrigaknitError", "read_pattern", "load_rules", "write_outputs",
+    "CompileOptions", "build_plan", "plan_layers",
 ]
 
 

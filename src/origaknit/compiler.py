@@ -7,7 +7,7 @@ import os
 import time
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from .errors import FitError, PatternError, UsageError, bounded
 from .formats import REGISTRY
@@ -25,6 +25,9 @@ from .pattern.seams import check_seams, seam_indices
 from .pattern.sheet import Sheet, find_sheet
 from .pattern.sizing import sized
 
+if TYPE_CHECKING:
+    from .analysis.orient import Ranking
+
 
 def check_options(options: CompileOptions) -> None:
     """Load what the options name (the rule file, the machine and v-bed profiles, the
@@ -41,6 +44,16 @@ def check_options(options: CompileOptions) -> None:
         load_vbed(options.vbed)
     if "punchcard" in options.formats and not machine.punchcard_reader:
         raise UsageError(no_card_reader(machine.name))
+
+
+def orientations(source: str | os.PathLike[str] | CreasePattern,
+                 options: CompileOptions | None = None, **changes: Any) -> Ranking:
+    """``source`` compiled, planned and scored in each of the eight ways it can lie on the
+    machine (what ``origaknit orient`` prints); options as for :func:`compile`."""
+    from .analysis.orient import rank
+
+    opts = CompileOptions.of(options, **changes)
+    return rank(read_source(source, opts), opts, compile_drawing)
 
 
 def compile(  # noqa: A001 - the library's verb; shadowing the builtin is deliberate

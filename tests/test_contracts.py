@@ -181,3 +181,51 @@ def test_operations_carry_their_own_cost() -> None:
                 if op.seconds(t, 10) > 0 or op.counts():
                     costly.add(op.kind)
     assert costly == set(KINDS) - free
+
+
+# -- stitch kinds ------------------------------------------------------------------------------
+def test_every_stitch_kind_is_drawn_named_and_ruled() -> None:
+    """Each kind of the table reaches the chart's legend, the text key, the PNG and the
+    knitting page, and a kind a crease rule gives is one the rule table accepts."""
+    from origaknit.emit import page, png, text
+    from origaknit.knit import chart as C
+    from origaknit.knit.kinds import KINDS
+    from origaknit.knit.rules import DIAGONAL_STITCHES, STRAIGHT_STITCHES
+
+    glyphs = {g for g, _ in text.GLYPHS}
+    for kind in KINDS:
+        assert C.STITCH_NAMES[kind.code] == kind.legend
+        assert C.stitch_name(kind.code) == kind.words
+        assert {g for g, _ in kind.key} <= glyphs
+        assert png.COLOURS[kind.colour_name] == kind.colour
+        assert page.KINDS[kind.code] == (kind.words, kind.colour)
+        if kind.crease:
+            allowed = STRAIGHT_STITCHES if kind.crease == "straight" else DIAGONAL_STITCHES
+            assert kind.rule in allowed
+    # every code the PNG draws is a kind of the table, in the kind's own colour
+    chart = _chart("sk840")
+    tiles = png.kind_layer(chart)
+    for kind in KINDS:
+        cells = chart.stitches == kind.code
+        if cells.any():
+            colours = {png.KIND_COLOUR[t] for t in set(tiles[cells].tolist())}
+            assert colours <= {kind.colour_name, "fusible"}, kind.code
+
+
+def test_every_two_cell_unit_lies_as_its_kind_says() -> None:
+    """The first cell of a tuck has its second a row up, of a twist pair a stitch right."""
+    from origaknit.knit import chart as C
+    from origaknit.knit.kinds import KINDS
+
+    chart = _chart("sk840")
+    s, u = chart.stitches, chart.units
+    for kind in KINDS:
+        first = (s == kind.code) & (u == C.UNIT_FIRST)
+        if kind.unit == (0, 0):
+            assert not first.any(), kind.code
+            continue
+        assert first.any(), kind.code  # the preliminary base has every unit kind
+        dr, dc = kind.unit
+        rows, cols = first.nonzero()
+        assert (s[rows + dr, cols + dc] == kind.code).all()
+        assert (u[rows + dr, cols + dc] == C.UNIT_SECOND).all()

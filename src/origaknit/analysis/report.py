@@ -24,6 +24,7 @@ import numpy as np
 
 from ..errors import OrigaknitError, clipped
 from ..io.yaml_files import read_shipped
+from ..knit.kinds import BY_RULE
 from ..knit.rules import FOLDS, ORIENTATIONS, Rules
 from ..options import DEFAULT_WEAK_BELOW
 from ..pattern.geometry import classify, clip_to_frame
@@ -45,8 +46,7 @@ BANDS = (1.0, 2.0, 3.0)
 CLASS_WORDS = {"horizontal": "horizontal", "vertical": "vertical", "slash": "diagonal /",
                "backslash": "diagonal \\"}
 FOLD_WORDS = {"M": "mountain", "V": "valley"}
-STITCH_WORDS = {"purl": "purl", "tuck": "tuck", "left_twist": "left twist",
-                "right_twist": "right twist", "none": "none (jersey)"}
+STITCH_WORDS = {**{rule: k.words for rule, k in BY_RULE.items()}, "none": "none (jersey)"}
 PREDICTION_NOTE = (
     "Expected values from the paper's Table I: peak folding moments of single straight "
     "creases knitted on their own (three tests per condition), matched by class, fold, "

@@ -26,9 +26,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..knit import chart as C
+from ..knit.kinds import FUSIBLE_COLOUR
+from ..knit.kinds import KINDS as STITCH_KINDS
 from ..machine.operations import Cross
 from .instructions import SIDE, knitting_steps
-from .png import COLOURS
 
 if TYPE_CHECKING:
     from ..analysis.report import FoldReport
@@ -41,14 +42,7 @@ VERSION = 1
 FOLD_WORDS = {"M": "mountain", "V": "valley", "B": "border", "J": "join", "C": "cut",
               "U": "unassigned", "F": "flat"}
 #: the chart's stitch codes as the page's legend names and colours them (the PNG's colours)
-KINDS = {
-    C.KNIT: ("knit", COLOURS["knit"]),
-    C.PURL: ("purl", COLOURS["purl"]),
-    C.TUCK: ("tuck", COLOURS["tuck"]),
-    C.LEFT_TWIST: ("left twist", COLOURS["left"]),
-    C.RIGHT_TWIST: ("right twist", COLOURS["right"]),
-    C.NO_STITCH: ("no stitch", COLOURS["outside"]),
-}
+KINDS = {k.code: (k.words, k.colour) for k in STITCH_KINDS}
 
 
 def render_page(plan: Plan, report: FoldReport | None = None,
@@ -99,7 +93,7 @@ def page_data(plan: Plan, report: FoldReport | None = None,
                    "units": _layer(chart.units)},
         "kinds": {code: {"name": name, "colour": _hex(rgb)}
                   for code, (name, rgb) in KINDS.items()},
-        "fusible_colour": _hex(COLOURS["fusible"]),
+        "fusible_colour": _hex(FUSIBLE_COLOUR),
         "yarn_names": {C.MAIN: "main yarn", C.FUSIBLE: "main + fusible held together",
                        C.NO_YARN: "none"},
         "creases": _creases(chart, report),

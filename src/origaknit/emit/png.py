@@ -23,22 +23,17 @@ from PIL import Image, ImageDraw, ImageFont, PngImagePlugin
 
 from ..knit import chart as C
 from ..knit.chart import Chart, size_text
+from ..knit.kinds import FUSIBLE_COLOUR, KINDS
 
 if TYPE_CHECKING:
     from ..machine.needles import Placement
     from ..options import CompileOptions
     from .job import RenderJob
 
-#: The paper's Figure 4 colours, plus a neutral for cells outside the sheet.
-COLOURS = {
-    "fusible": (170, 170, 170),   # grey: knit with main + fusible
-    "knit": (255, 255, 255),      # white: knit, main only
-    "purl": (255, 214, 51),       # yellow
-    "tuck": (96, 156, 230),       # blue
-    "left": (226, 72, 62),        # red: left twist
-    "right": (76, 175, 80),       # green: right twist
-    "outside": (232, 226, 214),
-}
+#: The paper's Figure 4 colours (grey: knit with main + fusible; white: knit, main only;
+#: yellow purl, blue tuck, red left twist, green right twist), plus a neutral for cells
+#: outside the sheet: from the stitch kinds' table.
+COLOURS = {"fusible": FUSIBLE_COLOUR, **{k.colour_name: k.colour for k in KINDS}}
 INK = (20, 20, 20)
 GRID = (150, 150, 150)
 HEAVY = (40, 40, 40)

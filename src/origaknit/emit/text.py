@@ -8,21 +8,13 @@ import numpy as np
 
 from ..knit import chart as C
 from ..knit.chart import Chart, describe_join, rows_text, size_text
+from ..knit.kinds import FUSIBLE_KEY, KINDS
 
 if TYPE_CHECKING:
     from .job import RenderJob
 
 #: (glyph, meaning) in key order. Upper case marks the first cell of a 2-cell unit.
-GLYPHS = (
-    ("-", "knit, main + heat-fusible yarn (panel)"),
-    ("k", "knit, main yarn only (crease or next to one)"),
-    ("p", "purl"),
-    ("T", "tuck: the needle tucks in this row"),
-    ("t", "tuck: this row knits both loops off (upper cell of the unit)"),
-    ("Ll", "left twist pair: the two stitches cross, leaning left"),
-    ("Rr", "right twist pair: the two stitches cross, leaning right"),
-    (".", "no stitch (outside the sheet)"),
-)
+GLYPHS = (FUSIBLE_KEY, *(entry for k in KINDS for entry in k.key))
 
 
 def glyph_layer(chart: Chart) -> np.ndarray:

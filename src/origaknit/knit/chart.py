@@ -18,6 +18,7 @@ import numpy as np
 from ..errors import ChartFileError, OrigaknitError, clipped, quoted, read_document
 from ..gauge import Gauge
 from ..pattern.orientation import Orientation
+from .kinds import BY_CODE, KINDS
 
 if TYPE_CHECKING:
     from .fidelity import Fidelity
@@ -26,14 +27,8 @@ KNIT, PURL, TUCK, LEFT_TWIST, RIGHT_TWIST, NO_STITCH = "k", "p", "t", "l", "r", 
 MAIN, FUSIBLE, NO_YARN = "a", "f", "."
 UNIT_FIRST, UNIT_SECOND, NO_UNIT = "1", "2", "."
 
-STITCH_NAMES = {
-    KNIT: "knit",
-    PURL: "purl",
-    TUCK: "tuck (2 cells tall: tuck row, then the row that knits both loops off)",
-    LEFT_TWIST: "left twist (2 cells wide)",
-    RIGHT_TWIST: "right twist (2 cells wide)",
-    NO_STITCH: "no stitch (outside the sheet)",
-}
+#: the chart JSON's stitch legend, from the stitch kinds' table (:mod:`.kinds`)
+STITCH_NAMES = {k.code: k.legend for k in KINDS}
 YARN_NAMES = {
     MAIN: "main yarn only",
     FUSIBLE: "main yarn + heat-fusible yarn held together",
@@ -48,8 +43,10 @@ STITCH_CODES = tuple(STITCH_NAMES)
 
 
 def stitch_name(code: str) -> str:
-    """``left twist`` for ``l``: the name without its explanation."""
-    return STITCH_NAMES.get(code, code).split(" (")[0]
+    """``left twist`` for ``l``: the kind's name without its explanation."""
+    return BY_CODE[code].words if code in BY_CODE else code
+
+
 FORMAT = "origaknit.chart"
 VERSION = 1
 

@@ -9,13 +9,14 @@ from typing import TYPE_CHECKING, Any
 
 from ..errors import RulesError, clipped, key_named, quoted
 from ..io.yaml_files import file_version, read_mapping, read_shipped
+from .kinds import rule_stitches
 
 if TYPE_CHECKING:
     from ..options import CompileOptions
 
 ORIENTATIONS = ("horizontal", "vertical", "slash", "backslash")
-STRAIGHT_STITCHES = ("purl", "tuck", "none")
-DIAGONAL_STITCHES = ("left_twist", "right_twist", "none")
+STRAIGHT_STITCHES = rule_stitches("straight")
+DIAGONAL_STITCHES = rule_stitches("diagonal")
 FOLDS = ("M", "V")
 
 _SCHEMA: dict[str, Any] = {

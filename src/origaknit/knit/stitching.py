@@ -19,10 +19,11 @@ from ..pattern.sheet import Sheet, cell_mask
 from . import chart as C
 from .fidelity import Fidelity, measure
 from .grid import Grid
+from .kinds import KINDS
 from .rules import Rules
 
 _EPS = 1e-7
-_TWIST_CODE = {"left_twist": C.LEFT_TWIST, "right_twist": C.RIGHT_TWIST}
+_TWIST_CODE = {k.rule: k.code for k in KINDS if k.crease == "diagonal"}
 
 
 @dataclass(frozen=True)

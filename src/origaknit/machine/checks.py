@@ -7,6 +7,7 @@ import numpy as np
 
 from ..knit import chart as C
 from ..knit.chart import Chart
+from ..knit.kinds import unit_codes
 from .bed import replay_plan
 from .model import Plan, true_runs
 from .operations import Check
@@ -34,7 +35,7 @@ def chart_checks(chart: Chart, machine: Machine, names: tuple[str, ...]) -> list
                 _add(out, "error", "tuck loops", start + 1, [names[c]],
                      f"needle holds {loops} loops by row {end + 1}, more than the "
                      f"profile's {limit}")
-    twisted = np.isin(s, (C.LEFT_TWIST, C.RIGHT_TWIST))
+    twisted = np.isin(s, unit_codes((0, 1)))  # the twist pairs
     both = twisted[1:] & twisted[:-1]
     for r in range(H - 1):
         for start, end in true_runs(both[r]):

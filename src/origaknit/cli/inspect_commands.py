@@ -66,14 +66,34 @@ def _pattern_options(command: Callable[..., Any]) -> Callable[..., Any]:
         click.option("-g", "--gauge", metavar="SxR", help="Also size the chart at this gauge."),
         click.option("--width-mm", type=float, metavar="MM", help="Resize the sheet."),
         click.option("--scale", type=float, metavar="FACTOR", help="Multiply every length."),
-        click.option("--convention", default=DEFAULT_CONVENTION, show_default=True,
-                     metavar="NAME", help="SVG colour convention."),
-        click.option("--machine", default=DEFAULT_MACHINE, show_default=True, metavar="NAME",
-                     help="Machine profile whose needles the chart must fit (with --gauge)."),
+        click.option("--convention", metavar="NAME",
+                     help=f"SVG colour convention  [default: {DEFAULT_CONVENTION}]."),
+        click.option("--machine", metavar="NAME",
+                     help="Machine profile whose needles the chart must fit (with --gauge)  "
+                          f"[default: {DEFAULT_MACHINE}]."),
+        click.option("--no-project", is_flag=True,
+                     help="Ignore origaknit.yaml project files."),
         click.option("--json", "as_json", is_flag=True, help="Machine-readable output."),
     ]):
         command = option(command)
     return command
+
+
+def _read_options(pattern: str, flags: dict[str, Any], no_project: bool) -> list[Any]:
+    """The jobs of one PATTERN argument with their options as compile would take them:
+    the flags given over the nearest project file's settings (a folder gives a job for each
+    pattern in it)."""
+    from .batch import plan
+
+    given = {name: value for name, value in flags.items() if value is not None}
+    return plan((pattern,), given, use_project=not no_project)
+
+
+def _read_kwargs(options: Any) -> dict[str, Any]:
+    """What info and lint read a pattern with, from its options."""
+    return {"convention": options.convention, "machine": options.machine,
+            "gauge": None if options.gauge is None else str(options.gauge),
+            "width_mm": options.width_mm, "scale": options.scale}
 
 
 def _check_sizes(width_mm: float | None, scale: float | None) -> None:
@@ -91,9 +111,11 @@ def _check_sizes(width_mm: float | None, scale: float | None) -> None:
               short_help="Show what was read from a pattern file.")
 @_pattern_options
 def info_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float | None,
-                 scale: float | None, convention: str, machine: str, as_json: bool) -> None:
+                 scale: float | None, convention: str | None, machine: str | None,
+                 no_project: bool, as_json: bool) -> None:
     """What was read from each PATTERN (.svg, .fold, .cp or .opx): format, units, sheet,
-    creases by kind and orientation, and the chart size at a gauge."""
+    creases by kind and orientation, and the chart size at a gauge (the options and the
+    project file as compile takes them)."""
     import json
 
     from ..errors import OrigaknitError
@@ -102,19 +124,26 @@ def info_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
     _check_sizes(width_mm, scale)
     failed = 0
     results = []
-    for pattern in patterns:
+    flags = {"gauge": gauge, "width-mm": width_mm, "scale": scale, "convention": convention,
+             "machine": machine}
+    for argument in patterns:
         try:
-            info = describe(pattern, convention=convention, gauge=gauge, width_mm=width_mm,
-                            scale=scale, machine=machine)
+            jobs = _read_options(argument, flags, no_project)
         except OrigaknitError as exc:
-            if exc.exit_status == 2:
-                fail(exc)
-            failed += 1
-            error(str(exc) if exc.source else f"{pattern}: {exc}")
-            continue
-        results.append(info)
-        if not as_json:
-            click.echo(format_info(info))
+            fail(exc)
+        for job in jobs:
+            pattern = str(job.source)
+            try:
+                info = describe(pattern, **_read_kwargs(job.options))
+            except OrigaknitError as exc:
+                if exc.exit_status == 2:
+                    fail(exc)
+                failed += 1
+                error(str(exc) if exc.source else f"{pattern}: {exc}")
+                continue
+            results.append(info)
+            if not as_json:
+                click.echo(format_info(info))
     if as_json:
         click.echo(json.dumps(results, indent=1))
     sys.exit(1 if failed else 0)
@@ -127,8 +156,8 @@ def info_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
 @click.option("-v", "--verbose", is_flag=True,
               help="Print every finding, not the first few of each check.")
 def lint_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float | None,
-                 scale: float | None, convention: str, machine: str, as_json: bool,
-                 quiet: bool, verbose: bool) -> None:
+                 scale: float | None, convention: str | None, machine: str | None,
+                 no_project: bool, as_json: bool, quiet: bool, verbose: bool) -> None:
     """Check each PATTERN (.svg, .fold, .cp or .opx) before knitting: flat-foldability
     (Maekawa, Kawasaki) at interior vertices, unassigned creases, creases near an orientation
     threshold, and with a gauge, creases shorter than a stitch or too close together.
@@ -146,22 +175,28 @@ def lint_command(patterns: tuple[str, ...], gauge: str | None, width_mm: float |
     errors = 0
     report = []
     everything = []
-    for pattern in patterns:
+    flags = {"gauge": gauge, "width-mm": width_mm, "scale": scale, "convention": convention,
+             "machine": machine}
+    checked = 0
+    for argument in patterns:
         try:
-            findings = lint_file(pattern, gauge=gauge, width_mm=width_mm, scale=scale,
-                                 convention=convention, machine=machine)
+            jobs = _read_options(argument, flags, no_project)
+            for job in jobs:
+                pattern = str(job.source)
+                findings = lint_file(pattern, **_read_kwargs(job.options))
+                checked += 1
+                errors += sum(1 for f in findings if f.level == "error")
+                everything += findings
+                report.append({"file": pattern, "findings": [f.to_dict() for f in findings]})
+                if not as_json:
+                    for line in report_lines(pattern, findings, quiet=quiet, verbose=verbose):
+                        click.echo(line)
         except OrigaknitError as exc:
             fail(exc)
-        errors += sum(1 for f in findings if f.level == "error")
-        everything += findings
-        report.append({"file": pattern, "findings": [f.to_dict() for f in findings]})
-        if not as_json:
-            for line in report_lines(pattern, findings, quiet=quiet, verbose=verbose):
-                click.echo(line)
     if as_json:
         click.echo(json.dumps(report, indent=1))
     elif not quiet:
-        click.echo(summary_line(len(patterns), everything))
+        click.echo(summary_line(checked, everything))
     sys.exit(1 if errors else 0)
 
 

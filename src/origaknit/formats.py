@@ -6,7 +6,7 @@ against this table) so that naming and checking formats (options, the CLI) loads
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 from .errors import UsageError, did_you_mean
@@ -20,7 +20,9 @@ class Format:
 
     name: str
     suffix: str
-    renderer: str
+    #: ``module:function`` (the module under :mod:`origaknit.emit`, or a full dotted path),
+    #: or the function itself
+    renderer: str | Callable[..., bytes]
     help: str
     #: "plan" (the machine plan), "report" (the fold report), "vbed" (a v-bed profile)
     needs: tuple[str, ...] = ()
@@ -69,7 +71,36 @@ COMPANIONS: dict[str, tuple[str, ...]] = {
     f.name: tuple(c.name for c in FORMATS if c.companion_of == f.name)
     for f in FORMATS if any(c.companion_of == f.name for c in FORMATS)}
 #: formats a pattern may not be able to make
-OPTIONAL = tuple(f.name for f in FORMATS if f.optional)
+OPTIONAL: list[str] = [f.name for f in FORMATS if f.optional]
+
+
+def register(fmt: Format) -> None:
+    """Add an output format (a script's own, or a test's): every table above takes it, so
+    ``-f NAME``, the options and ``write_outputs`` know it at once (``--help`` lists the
+    formats known when the command line loaded)."""
+    global FORMATS
+    if fmt.name in REGISTRY:
+        raise UsageError(f"format {fmt.name} is already registered")
+    FORMATS = (*FORMATS, fmt)
+    REGISTRY[fmt.name] = fmt
+    SUFFIXES[fmt.name] = fmt.suffix
+    if fmt.companion_of is not None:
+        COMPANIONS[fmt.companion_of] = (*COMPANIONS.get(fmt.companion_of, ()), fmt.name)
+    if fmt.optional:
+        OPTIONAL.append(fmt.name)
+
+
+def unregister(name: str) -> None:
+    """Remove a format :func:`register` added (the shipped ones stay)."""
+    global FORMATS
+    fmt = REGISTRY.pop(name)
+    FORMATS = tuple(f for f in FORMATS if f.name != name)
+    SUFFIXES.pop(name, None)
+    if fmt.companion_of is not None:
+        COMPANIONS[fmt.companion_of] = tuple(c for c in COMPANIONS[fmt.companion_of]
+                                             if c != name)
+    if name in OPTIONAL:
+        OPTIONAL.remove(name)
 
 
 def public_formats() -> list[str]:

@@ -15,17 +15,22 @@ from ..knit.chart import Chart
 from ..options import CompileOptions
 from .job import RenderJob
 
-#: the renderer behind a format's name, each looked up (and its module imported) on first use
+#: each renderer by where the registry says it is, looked up (its module imported) on first use
 _renderers: dict[str, Callable[[Chart, RenderJob], bytes]] = {}
 
 
 def renderer(name: str) -> Callable[[Chart, RenderJob], bytes]:
     """The function that writes format ``name``, as the registry
     (:data:`origaknit.formats.FORMATS`) names it."""
-    if name not in _renderers:
-        module, function = REGISTRY[name].renderer.split(":")
-        _renderers[name] = getattr(import_module(f".{module}", __name__), function)
-    return _renderers[name]
+    where = REGISTRY[name].renderer
+    if callable(where):
+        return where
+    if where not in _renderers:
+        module, function = where.split(":")
+        found = import_module(module) if "." in module else import_module(f".{module}",
+                                                                            __name__)
+        _renderers[where] = getattr(found, function)
+    return _renderers[where]
 
 
 def with_referred(chart: Chart, job: RenderJob, chosen: tuple[str, ...]) -> tuple[str, ...]:

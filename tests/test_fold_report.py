@@ -139,9 +139,21 @@ def test_crease_survival_counts_come_from_the_stitching_stage():
     assert chart.crease_kept[v] == chart.crease_claimed[v] == chart.height
 
 
-def test_report_needs_the_compiled_creases(tmp_path):
+def test_a_chart_read_back_reports_as_compiled(tmp_path):
+    """The chart file carries its creases, so its fold report is the compiled chart's."""
     chart = origaknit.compile(PATTERNS / "vertical-valley.svg", G)
     (tmp_path / "c.json").write_text(chart.to_json())
+    back = origaknit.read_chart(tmp_path / "c.json")
+    assert predict(back).to_json() == predict(chart).to_json()
+    assert back.explain(20, 21) == chart.explain(20, 21)
+
+
+def test_report_needs_the_creases_of_a_chart_file_without_them(tmp_path):
+    import json
+
+    doc = origaknit.compile(PATTERNS / "vertical-valley.svg", G).to_dict()
+    del doc["creases"]  # as chart files written before they carried their creases
+    (tmp_path / "c.json").write_text(json.dumps(doc))
     with pytest.raises(ReportError, match="report on the pattern file"):
         predict(origaknit.read_chart(tmp_path / "c.json"))
 

@@ -252,17 +252,30 @@ def test_explain_prints_stitch_yarn_creases_and_rule():
     assert "crease: none; a panel cell" in panel
 
 
-def test_explain_on_a_chart_file_says_the_crease_is_unknown(tmp_path):
+def test_explain_on_a_chart_file_names_its_crease_and_rule(tmp_path):
+    """The chart file carries its creases: explaining a cell of it reads as explaining the
+    pattern; a chart file without them (written before they were) says the crease is
+    unknown rather than calling a purl cell a panel."""
+    import json
+
     assert run("compile", BASE, "-g", GAUGE, "-o", str(tmp_path), "-f", "json").exit_code == 0
     chart = str(tmp_path / "preliminary-base.chart.json")
     result = run("explain", chart, "31", "25")
     assert result.exit_code == 0
     assert "row 31, stitch 25: purl" in result.output
+    assert "crease: line#vertical (valley)" in result.output
+    assert "rule: a vertical valley takes purl" in result.output
+    assert result.output == run("explain", BASE, "31", "25", "-g", GAUGE).output
+    doc = json.loads(Path(chart).read_text(encoding="utf-8"))
+    del doc["creases"]
+    old = tmp_path / "old.chart.json"
+    old.write_text(json.dumps(doc), encoding="utf-8")
+    result = run("explain", str(old), "31", "25")
     assert "crease: unknown: a chart read back from its JSON file" in result.output
     assert "panel" not in result.output
     from origaknit.knit.chart import read_chart
 
-    text = read_chart(chart).explain(31, 25)
+    text = read_chart(old).explain(31, 25)
     assert "panel" not in text and "unknown" in text
     outside = run("explain", chart, "99", "1")
     assert outside.exit_code == 2 and "outside the 48 x 62 chart" in outside.output

@@ -30,6 +30,8 @@ def test_svg_and_fold_twins_give_identical_charts(svg):
     da, db = a.to_dict(), b.to_dict()
     assert da.pop("source") == svg.name and db.pop("source") == fold_twin(svg).name
     da.pop("cleanup"), db.pop("cleanup")  # the FOLD twin's edges are merged first
+    # the creases are named by each file's own ids ("rect#border segment 1", "edge 0")
+    assert len(da.pop("creases")["sources"]) == len(db.pop("creases")["sources"])
     assert da == db
 
 

@@ -18,6 +18,7 @@ import numpy as np
 from ..errors import ChartFileError, OrigaknitError, clipped, quoted, read_document
 from ..gauge import Gauge
 from ..pattern.orientation import Orientation
+from . import provenance
 from .kinds import BY_CODE, KINDS
 
 if TYPE_CHECKING:
@@ -228,6 +229,9 @@ class Chart:
             ],
             "warnings": list(self.warnings),
             "cleanup": list(self.cleanup),
+        } | ({} if self.crease_index is None else {"creases": provenance.encode(
+            self.crease_index, self.crease_cells, self.crease_sources, self.crease_lines,
+            self.crease_claimed, self.crease_kept)}) | {
             "legend": {"stitches": STITCH_NAMES, "yarns": YARN_NAMES, "units": UNIT_NAMES},
         }
 
@@ -264,11 +268,13 @@ class Chart:
             orientation = (Orientation.from_dict(doc["orientation"]) if "orientation" in doc
                            else Orientation())
             stitches, yarns, units = layers
+            creases = (provenance.decode(doc["creases"], width, height) if "creases" in doc
+                       else {})
             return cls(str(doc.get("source", "")), gauge, stitches, yarns, units, joins=joins,
                        sheet_mm=(float(sheet.get("width", 0)), float(sheet.get("height", 0))),
                        warnings=tuple(doc.get("warnings", ())),
                        cleanup=tuple(doc.get("cleanup", ())), orientation=orientation,
-                       min_fusible=int(doc.get("min_fusible", 1)))
+                       min_fusible=int(doc.get("min_fusible", 1)), **creases)
         except (KeyError, TypeError, ValueError, AttributeError, OverflowError) as exc:
             raise ChartFileError(f"malformed chart document ({clipped(str(exc))})",
                                  source=where) from None

@@ -1,8 +1,9 @@
 """``origaknit explain``: why one cell of a chart holds its stitch, in a few lines for people.
 
-A chart compiled here carries its creases (which crease's rule made each cell, and every
-crease that claimed it); a chart read back from its JSON file does not, so for it the lines
-say what the cell holds and that the crease is unknown, rather than guessing.
+A chart carries its creases (which crease's rule made each cell, and every crease that
+claimed it), in memory and in its chart file; a chart file written before chart files carried
+them does not, so for it the lines say what the cell holds and that the crease is unknown,
+rather than guessing.
 """
 
 from __future__ import annotations
@@ -36,7 +37,8 @@ def explain_cell(chart: Chart, row: int, stitch: int, rules: Rules | None = None
         return lines
     if chart.crease_index is None:
         lines.append("  crease: unknown: a chart read back from its JSON file does not record "
-                     "its creases; explain the pattern file with --gauge to name them")
+                     "its creases (a file from before chart files carried them); explain the "
+                     "pattern file with --gauge, or compile it again, to name them")
         if code == C.KNIT:
             lines.append("  (a knit cell: a panel, or a crease cell the rules left knit)")
         return lines

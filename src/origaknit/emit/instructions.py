@@ -228,6 +228,8 @@ class _Writer:
         self.swatch = swatch
         self.unwritten = unwritten or {}
         self.machine = plan.machine
+        #: how the row counter's reading is written (RC000)
+        self.rc = plan.machine.word("row_counter")
         self.names = plan.needles(list(range(plan.chart.width)))
         self.index = {name: s for s, name in enumerate(self.names)}
         self.used = {op.method for p in plan.passes for op in p.operations if op.method}
@@ -284,7 +286,9 @@ class _Writer:
         carriage_names = [f"{main_rows} with the {machine.main.name}"] if main_rows else []
         if ag_rows and machine.intarsia is not None:
             carriage_names.append(f"{ag_rows} with the {machine.intarsia.name}")
-        out.append(f"- **Rows:** {len(passes)} carriage passes (RC000 to RC{len(passes):03d}): "
+        rc = machine.word("row_counter")
+        out.append(f"- **Rows:** {len(passes)} carriage passes ({rc}000 to "
+                   f"{rc}{len(passes):03d}): "
                    + ", ".join(carriage_names))
         out.extend(self._yarns())
         if plan.balls:
@@ -389,7 +393,8 @@ class _Writer:
                "- Needles are L100..L1 and R1..R100 from your left to your right; there is no "
                "needle 0. Needle positions: A out of work, B working, C upper working, D "
                "holding.",
-               f"- Row n is the pass that takes the row counter from RC(n-1) to RC(n). Row 1 "
+               f"- Row n is the pass that takes the row counter from {self.rc}(n-1) to "
+               f"{self.rc}(n). Row 1 "
                f"starts with the carriage on the {machine.start_side} "
                f"({SIDE[machine.start_side]}); directions alternate.",
                "- \"Cross X over Y\" names the loop to put back first: X's loop goes onto Y and "
@@ -673,7 +678,7 @@ class _Writer:
                        f"starts with the carriage change, after the {machine.main.name}'s yarn "
                        "is out of the feeder (see row 1).")
         out.append(f"- Carriage on the {first.start_side} ({SIDE[first.start_side]}), row "
-                   "counter at RC000.")
+                   f"counter at {self.rc}000.")
         return out
 
     # -- rows -----------------------------------------------------------------------------------
@@ -732,8 +737,9 @@ class _Writer:
 
     def _group(self, group: list[Pass]) -> list[str]:
         p, last = group[0], group[-1]
-        out = [self._head(p, f"Rows {p.row}-{last.row} (RC{p.row - 1:03d} to "
-                             f"RC{last.row:03d}), {len(group)} rows alike"), ""]
+        rc = self.rc
+        out = [self._head(p, f"Rows {p.row}-{last.row} ({rc}{p.row - 1:03d} to "
+                             f"{rc}{last.row:03d}), {len(group)} rows alike"), ""]
         out.append(f"- Row {p.row} starts {SIDE[p.start_side]}; the directions alternate; "
                    + self._yarn_text(p, group=True) + ".")
         for op in p.operations:
@@ -750,8 +756,9 @@ class _Writer:
         return out
 
     def _row(self, p: Pass) -> list[str]:
-        rows = f"Row {p.row} (RC{p.row - 1:03d} to RC{p.row:03d}), {SIDE[p.start_side]} to " \
-               f"{SIDE[p.end_side]}"
+        rc = self.rc
+        rows = f"Row {p.row} ({rc}{p.row - 1:03d} to {rc}{p.row:03d}), {SIDE[p.start_side]} " \
+               f"to {SIDE[p.end_side]}"
         out = [self._head(p, rows), "", self._summary(p)]
         before = [op for op in p.operations if op.when == BEFORE]
         crosses = [op for op in before if isinstance(op, Cross)]

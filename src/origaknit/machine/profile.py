@@ -212,7 +212,8 @@ class Machine:
     def word(self, name: str) -> str:
         """The machine's name for a control or tool, or a plain one where it gives none."""
         plain = {"cam_lever": "cam lever", "stitch_dial": "stitch dial",
-                 "russel_levers": "hold levers", "tappet_tool": "latch tool"}
+                 "russel_levers": "hold levers", "tappet_tool": "latch tool",
+                 "row_counter": "RC"}
         return str(dict(self.words).get(name, plain.get(name, name.replace("_", " "))))
 
     def cam_setting(self, kind: str) -> str:

@@ -130,6 +130,9 @@ words:
   stitch_dial: Stitch Dial
   russel_levers: Russel Levers
   tappet_tool: Tappet Tool
+  # the Row Counter as knitters write its reading (RC000); the manual names the part "Row
+  # Counter" (p. 34) and prints no short form                                         [verify]
+  row_counter: RC
   cam_settings: {knit: stockinet, tuck: tuck, slip: slip}
 # How the fusible yarn may go in, for --yarns auto (the paper's intarsia; plated on the
 # AG24; laid in at D on the main carriage: no source describes this use)           [verify]

@@ -42,7 +42,7 @@
     if (step > N) return "finished";
     return "row " + step;
   }
-  function rc(n) { return "RC" + String(n).padStart(3, "0"); }
+  function rc(n) { return D.words.row_counter + String(n).padStart(3, "0"); }
   function esc(text) {
     return String(text).replace(/[&<>"]/g, function (c) {
       return {"&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;"}[c]; });
@@ -234,7 +234,10 @@
   $("jump-rc").addEventListener("submit", function (e) {
     e.preventDefault();
     var n = parseInt($("jump-rc-input").value, 10);
-    if (isNaN(n) || n < 0 || n > N) { flash("The row counter runs from RC000 to " + rc(N) + "."); return; }
+    if (isNaN(n) || n < 0 || n > N) {
+      flash("The row counter runs from " + rc(0) + " to " + rc(N) + ".");
+      return;
+    }
     go(n + 1);  // at RCn, n rows are knitted: the next is row n + 1
   });
   function flash(text) { var el = $("notice"); el.textContent = text; el.hidden = false; }

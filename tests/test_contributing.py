@@ -53,3 +53,24 @@ def test_a_machine_whose_differences_are_data(tmp_path: Path) -> None:
     assert CliRunner().invoke(main, wide).exit_code == 0
     refused = CliRunner().invoke(main, [*wide, "--machine", str(profile)])
     assert refused.exit_code == 1 and "180" in refused.output
+
+
+def test_a_carriage_that_selects_one_pass_ahead_is_data(tmp_path: Path) -> None:
+    """A machine whose carriage selects the next row's needles as it knits this one (as
+    Brother's electronic carriages do) is one profile value: the set-up's last free pass
+    then selects the first row, and the instructions say so."""
+    profile = tmp_path / "ahead.yaml"
+    profile.write_text("extends: sk840\nname: An SK840 whose carriage selects ahead\n"
+                       "selection_image:\n  lead: 1\n", encoding="utf-8")
+    result = CliRunner().invoke(main, ["compile", str(PATTERNS / "preliminary-base.svg"),
+                                       "-g", GAUGE, "-f", "instructions,plan", "--machine",
+                                       str(profile), "-o", str(tmp_path), "-q"])
+    assert result.exit_code == 0, result.output
+    text = (tmp_path / "preliminary-base.instructions.md").read_text(encoding="utf-8")
+    assert "selects one pass ahead, so the controller must show selection row 1" in text
+    assert "before the last free pass, which selects its needles" in text
+    assert '"lead": 1' in (tmp_path / "preliminary-base.plan.json").read_text(encoding="utf-8")
+    profile.write_text("extends: sk840\nselection_image:\n  lead: 2\n", encoding="utf-8")
+    bad = CliRunner().invoke(main, ["compile", str(PATTERNS / "preliminary-base.svg"), "-g",
+                                    GAUGE, "--machine", str(profile), "-o", str(tmp_path)])
+    assert bad.exit_code in (1, 2) and "lead must be 0 or 1" in bad.output

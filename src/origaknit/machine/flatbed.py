@@ -751,7 +751,8 @@ class _Builder:
                 # needle the chart uses, not only this row's
                 p.operations.append(SelectionSetup(
                     BEFORE, (self.needle(self.chart.width - 1), self.needle(0)),
-                    p.selection_row or 1, p.start_side, self.method("selection_setup"), p.row))
+                    p.selection_row or 1, p.start_side, self.method("selection_setup"), p.row,
+                    self.machine.selection_lead or None))
             r = end + 1
 
     def _park(self, plan: Plan) -> None:

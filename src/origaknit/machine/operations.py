@@ -351,6 +351,9 @@ class SelectionSetup(Operation):
     method: str
     #: the chart row the controller must then show (as the EC1 sheet labels its rows)
     chart_row: int | None = _optional()
+    #: 1 when the carriage selects one pass ahead (its last free pass selects the row's
+    #: needles); absent for a carriage that selects in the row's own pass
+    lead: int | None = _optional()
 
     def apply(self, bed: Any) -> None:
         bed.selection_setup(self)
@@ -363,11 +366,18 @@ class SelectionSetup(Operation):
 
     def sentence(self, w: Words) -> str:
         left, right = self.needles[0], self.needles[-1]
+        shown = (f"selection row {self.selection_row}"
+                 + (f" (the EC1 sheet's row {self.chart_row})" if self.chart_row else ""))
+        if self.lead:
+            return (f"set up the needle selection ({w.title(self.method)}): the left point "
+                    f"cam just left of {left}, the right one just right of {right}; this "
+                    f"carriage selects one pass ahead, so the controller must show {shown} "
+                    f"before the last free pass, which selects its needles and ends with the "
+                    f"carriage on the {self.side}.")
         return (f"set up the needle selection ({w.title(self.method)}): the left point cam "
                 f"just left of {left}, the right one just right of {right}; the free passes "
                 f"end with the carriage on the {self.side}; the controller must then show "
-                f"selection row {self.selection_row}"
-                + (f" (the EC1 sheet's row {self.chart_row})" if self.chart_row else "") + ".")
+                f"{shown}.")
 
 
 @dataclass(frozen=True)

@@ -177,6 +177,8 @@ class Machine:
     mylar: str | None = None
     selected_means: str = "knit"
     first_pass: str = "bottom"
+    #: passes ahead of a row that its needles are selected: 0 its own pass, 1 the one before
+    selection_lead: int = 0
     knit_side: bool = True
     selection_verified: bool = False
     #: whether the machine reads punchcards at all (the SK840 does not)
@@ -278,6 +280,13 @@ def load_card(key: str) -> Card:
                 float(data["row_pitch_mm"]), float(data["hole_diameter_mm"]),
                 float(data["side_margin_mm"]), float(data["end_margin_mm"]),
                 bool(data.get("verified", False)))
+
+
+def _lead(value: Any) -> int:
+    """``selection_image.lead``: 0 or 1 passes."""
+    if isinstance(value, bool) or value not in (0, 1):
+        raise ValueError(f"selection_image.lead must be 0 or 1, got {quoted(value)}")
+    return int(value)
 
 
 def known_machines() -> list[str]:
@@ -445,6 +454,7 @@ def _build(key: str, data: dict[str, Any]) -> Machine:
         mylar=data.get("mylar"),
         selected_means=str(image.get("selected_means", "knit")),
         first_pass=str(image.get("first_pass", "bottom")),
+        selection_lead=_lead(image.get("lead", 0)),
         knit_side=bool(image.get("knit_side", True)),
         selection_verified=bool(image.get("verified", False)),
         punchcard_reader=bool(data.get("punchcard_reader", patterning == "punchcard")),

@@ -38,6 +38,12 @@ selection_image:
                              # (pattern.cpp) and AYAB desktop (engine.py) both do  [sure]
   knit_side: false           # columns as the knitter sees the bed: pixel 0 is the knitter's
                              # leftmost needle, as Ctrl+Knit and AYAB desktop read it   [sure]
+  # The pass that selects a row's needles: 0, that row's own pass (the SK840's electronic
+  # patterning selects as the carriage knits, so a selection row is read by the pass that
+  # knits it: manual p. 34); 1, the pass before it (a carriage that selects the next row's
+  # needles as it knits this one, as Brother's electronic machines do: a profile for one sets
+  # 1, and the set-up's last free pass then selects the first row)                     [verify]
+  lead: 0
   verified: false
 routes:
   # How each selection output reaches the needles (the routes not available are under

@@ -70,7 +70,8 @@ def test_a_carriage_that_selects_one_pass_ahead_is_data(tmp_path: Path) -> None:
     assert "selects one pass ahead, so the controller must show selection row 1" in text
     assert "before the last free pass, which selects its needles" in text
     assert '"lead": 1' in (tmp_path / "preliminary-base.plan.json").read_text(encoding="utf-8")
-    profile.write_text("extends: sk840\nselection_image:\n  lead: 2\n", encoding="utf-8")
+    wrong = tmp_path / "two-ahead.yaml"
+    wrong.write_text("extends: sk840\nselection_image:\n  lead: 2\n", encoding="utf-8")
     bad = CliRunner().invoke(main, ["compile", str(PATTERNS / "preliminary-base.svg"), "-g",
-                                    GAUGE, "--machine", str(profile), "-o", str(tmp_path)])
+                                    GAUGE, "--machine", str(wrong), "-o", str(tmp_path)])
     assert bad.exit_code in (1, 2) and "lead must be 0 or 1" in bad.output

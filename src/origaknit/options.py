@@ -83,8 +83,6 @@ def _flag(value: Any) -> bool:
 
 
 def _gauge(value: Any) -> Gauge | None:
-    from .gauge import Gauge
-
     if value is None or isinstance(value, Gauge):
         return value
     return Gauge.parse(_text(value))

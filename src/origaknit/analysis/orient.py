@@ -18,8 +18,10 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from ..errors import FitError, OrigaknitError, PatternError, clipped
+from ..machine.plan import PlanError, build_plan
 from ..options import Weights
 from ..pattern.orientation import Orientation
+from .report import predict
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -144,9 +146,6 @@ def _duration(seconds: float) -> str:
 def rank(drawing: Drawing, options: CompileOptions, compile_drawing: CompileOne) -> Ranking:
     """Compile (with ``compile_drawing``, the compiler's), plan and score a pattern already
     read in each of the eight orientations."""
-    from ..machine.plan import PlanError, build_plan
-    from .report import predict
-
     weights = options.weights if isinstance(options.weights, Weights) else Weights()
     candidates = []
     for how in Orientation.all():

@@ -25,14 +25,13 @@ import numpy as np
 from ..errors import OrigaknitError, clipped
 from ..io.yaml_files import read_shipped
 from ..knit.kinds import BY_RULE
-from ..knit.rules import FOLDS, ORIENTATIONS, Rules
-from ..options import DEFAULT_WEAK_BELOW
+from ..knit.rules import FOLDS, ORIENTATIONS, Rules, rules_for
+from ..options import DEFAULT_WEAK_BELOW, CompileOptions
 from ..pattern.geometry import classify, clip_to_frame
 from ..pattern.orientation import Orientation
 
 if TYPE_CHECKING:
     from ..knit.chart import Chart
-    from ..options import CompileOptions
 
 MATERIALS = ("acrylic", "fusible")
 FABRICS = ("jersey", "patterned")
@@ -305,9 +304,6 @@ def predict(chart: Chart, options: CompileOptions | None = None, *,
             table: FoldTable | None = None) -> FoldReport:
     """The fold report of a compiled chart under the options it was compiled with (their
     rules, fusible setting and ``weak_below``)."""
-    from ..knit.rules import rules_for
-    from ..options import CompileOptions
-
     options = options or CompileOptions()
     table = table or load_table()
     rules = rules_for(options)

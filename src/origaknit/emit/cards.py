@@ -8,9 +8,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..errors import UsageError
 from ..machine.plan import Plan
 from ..machine.profile import Card, load_card
 from ..machine.selection import Layout, card_layout, selection_image
+from ..options import no_card_reader
 
 if TYPE_CHECKING:
     from ..knit.chart import Chart
@@ -39,9 +41,6 @@ def render_needles_png(plan: Plan, *, invert: bool = False, mirror: bool = False
 def render_card(plan: Plan, kind: str, *, text: bool) -> bytes:
     machine = plan.machine
     if kind == "punchcard" and not machine.punchcard_reader:
-        from ..errors import UsageError
-        from ..options import no_card_reader
-
         raise UsageError(no_card_reader(machine.name))
     key = (machine.punchcard or "punchcard24") if kind == "punchcard" else (machine.mylar or "ec1")
     card = load_card(key)

@@ -15,6 +15,7 @@ import numpy as np
 from ..analysis.chart_diff import ChartDiff
 from ..knit import chart as C
 from ..knit.chart import Chart
+from .png import INK, PAPER, font, render_image
 
 #: The outline's colour, and how far unchanged cells fade towards white.
 OUTLINE = (230, 0, 200)
@@ -37,8 +38,6 @@ def render_diff_png(diff: ChartDiff, names: tuple[str, str] = ("A", "B")) -> byt
     """Charts A (``was``) and B (``now``) side by side, changed units outlined in magenta in
     both; ``names`` title the panels (:data:`GOLDEN_NAMES` in a check)."""
     from PIL import Image, ImageDraw
-
-    from ..emit.png import INK, PAPER, font
 
     was_title, now_title = titles(diff, names)
     now_mask = _whole_units(diff.now, diff.changed)
@@ -96,7 +95,6 @@ def _panel(chart: Chart, changed: np.ndarray, note: str):  # -> PIL.Image.Image
     """The chart picture with unchanged cells faded and each changed region outlined."""
     from PIL import Image
 
-    from ..emit.png import render_image
 
     image, layout = render_image(chart, note)
     x0, y0, cw, w, h = layout[:5]

@@ -28,6 +28,7 @@ import numpy as np
 from ..knit import chart as C
 from ..knit.kinds import FUSIBLE_COLOUR
 from ..knit.kinds import KINDS as STITCH_KINDS
+from ..machine.model import YARN_WORDS
 from ..machine.operations import Cross
 from .instructions import SIDE, knitting_steps
 
@@ -198,8 +199,6 @@ def _row(plan: Plan, p: Pass, head: list[str], lines: list[str]) -> dict[str, An
 
 
 def _yarn_words(yarn: str | None) -> str:
-    from ..machine.plan import YARN_WORDS
-
     return YARN_WORDS.get(yarn or "main", yarn or "main")
 
 

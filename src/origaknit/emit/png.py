@@ -21,12 +21,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont, PngImagePlugin
 
+from ..errors import OrigaknitError
 from ..knit import chart as C
 from ..knit.chart import Chart, size_text
 from ..knit.kinds import FUSIBLE_COLOUR, KINDS
+from ..machine.needles import Placement
+from ..machine.profile import load_machine
 
 if TYPE_CHECKING:
-    from ..machine.needles import Placement
     from ..options import CompileOptions
     from .job import RenderJob
 
@@ -185,14 +187,9 @@ def placement_for(chart: Chart, options: CompileOptions | None = None) -> Placem
     """Where the plan puts the chart's stitches (the options' machine and first needle; a
     chart read back without options centred on the default 200-needle bed), or None when it
     does not fit the bed."""
-    from ..errors import OrigaknitError
-    from ..machine.needles import Placement
-
     try:
         if options is None:
             return Placement.centred(chart.width)
-        from ..machine.profile import load_machine
-
         needles = load_machine(options.machine).needles
         return Placement.centred(chart.width, needles, options.first_needle)
     except OrigaknitError:

@@ -569,6 +569,46 @@ def test_a_failed_rename_puts_every_earlier_output_back(written, monkeypatch, er
     assert _outputs(out) == before and not _leftovers(out)
 
 
+def _interrupt_after(monkeypatch, name, call=2):
+    """Make the ``call``-th call of ``name`` in the atomic writer return and then raise
+    KeyboardInterrupt, as a Ctrl-C that arrives during the call does: Python runs the handler
+    as soon as the call returns (``os.open`` of a temporary file: the file exists, its
+    descriptor was never handed back; ``_write_temp``: the file is written, the caller has
+    not stored its name yet)."""
+    import os
+
+    from origaknit.io import atomic
+
+    calls = []
+    real = os.open if name == "os.open" else getattr(atomic, name)
+
+    def interrupted(*args, **kwargs):
+        result = real(*args, **kwargs)
+        if name != "os.open" or str(args[0]).endswith(".tmp"):
+            calls.append(args)
+            if len(calls) == call:
+                if name == "os.open":
+                    os.close(result)
+                raise KeyboardInterrupt
+        return result
+
+    if name == "os.open":
+        monkeypatch.setattr(atomic.os, "open", interrupted)
+    else:
+        monkeypatch.setattr(atomic, name, interrupted)
+
+
+@pytest.mark.parametrize("name", ["os.open", "_write_temp"])
+def test_ctrl_c_as_a_temporary_file_is_made_leaves_no_file(written, monkeypatch, name):
+    out, pattern = written
+    before = _outputs(out)
+    _interrupt_after(monkeypatch, name)
+    result = run("compile", pattern, "-g", "3.2x4.1", "-f", FORMATS, "-o", out, "-q",
+                 "--timeout", "0")
+    assert result.exit_code == 130 and "Traceback" not in result.output
+    assert _outputs(out) == before and not _leftovers(out)
+
+
 KILL_AT_RENAME = """
 import os, signal, sys
 real, calls = os.replace, []

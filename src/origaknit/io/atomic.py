@@ -129,10 +129,9 @@ def _new_name(token: str, index: int, kind: str) -> str:
     return f"{PREFIX}{token}-{index}.{kind}"
 
 
-def _write_temp(folder: Path, token: str, index: int, data: bytes) -> tuple[Path, Stamp]:
-    """``data`` in a new temporary file beside its target, on disk, usual permissions; and
-    the file's stamp, which its target keeps once renamed."""
-    temp = folder / _new_name(token, index, "tmp")
+def _write_temp(temp: Path, data: bytes) -> Stamp:
+    """``data`` in the new temporary file ``temp`` beside its target, on disk, usual
+    permissions; the file's stamp, which its target keeps once renamed."""
     fd = os.open(temp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666 & ~_umask())
     try:
         with os.fdopen(fd, "wb") as handle:
@@ -143,7 +142,7 @@ def _write_temp(folder: Path, token: str, index: int, data: bytes) -> tuple[Path
     except BaseException:
         temp.unlink(missing_ok=True)
         raise
-    return temp, stamp
+    return stamp
 
 
 #: What identifies one version of a file: (size, mtime in ns, inode). A rename keeps all three,
@@ -365,8 +364,15 @@ def _replace(files: Mapping[Path, bytes | None], folder: Path) -> None:
                 removed.append(target)
                 temp_name, stamp = None, _stamp(os.lstat(target))
             else:
-                temps[target], stamp = _write_temp(folder, token, index, data)
-                temp_name = temps[target].name
+                # named before it is made: a signal handled as os.open or _write_temp
+                # returns (a Ctrl-C, a worker's SIGTERM) still has the file removed below
+                temp = temps[target] = folder / _new_name(token, index, "tmp")
+                try:
+                    stamp = _write_temp(temp, data)
+                except FileExistsError:
+                    del temps[target]  # not this run's file: left as it is
+                    raise
+                temp_name = temp.name
             if backup is not None:
                 backups[target] = backup
             entries.append({"target": target.name, "temp": temp_name,

@@ -670,13 +670,15 @@ def test_ctrl_c_injected_at_the_third_rename_by_strace(written):
 # --- batches: a hanging or killed worker costs only its own file ----------------------------
 
 FAULTS = """
-import os, signal, sys, time
+import os, signal, sys
 import origaknit.compiler as compiler
 real = compiler.compile
 def compile(source, *args, **kwargs):
     fault = os.environ.get("FAULT_" + os.path.basename(str(source)).split(".")[0])
     if fault == "hang":
-        time.sleep(600)
+        if "HANGING_FD" in os.environ:  # tell the test this worker hangs now
+            os.write(int(os.environ["HANGING_FD"]), b"hanging")
+        signal.pause()  # until a signal stops the worker
     elif fault == "kill":
         os.kill(os.getpid(), signal.SIGKILL)
     elif fault == "memory":
@@ -744,21 +746,26 @@ def test_check_reports_a_killed_worker_as_that_pattern_s_failure(library, tmp_pa
 
 def test_ctrl_c_stops_a_parallel_batch_with_status_130_and_no_debris(library, tmp_path):
     import os
+    import select
     import signal
     import subprocess
     import sys
-    import time
 
-    env = {**os.environ, "FAULT_p06": "hang"}
+    hanging, told = os.pipe()  # the worker compiling p06 writes to it as it starts to hang
+    env = {**os.environ, "FAULT_p06": "hang", "HANGING_FD": str(told)}
     process = subprocess.Popen(
         [sys.executable, "-c", FAULTS, "compile", str(library), "-g", "3.2x4.1", "-o",
          str(tmp_path / "out"), "-j", "2"], env=env, cwd=tmp_path, start_new_session=True,
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
-    while len(list((tmp_path / "out").glob("p0[0-5].chart.json"))) < 6:
-        assert time.monotonic() < deadline and process.poll() is None
-        time.sleep(0.05)
-    time.sleep(0.3)  # the worker holding p06 is asleep now
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, pass_fds=(told,))
+    os.close(told)
+    try:
+        # mid-batch: p06 went to the first worker to finish one of p00-p05, so at least
+        # five are written; one worker hangs and the other compiles and writes the next
+        assert select.select([hanging], [], [], 60)[0], "no worker reached p06"
+        assert os.read(hanging, 16) == b"hanging", process.communicate(timeout=60)
+    finally:
+        os.close(hanging)
+    assert len(list((tmp_path / "out").glob("p0[0-5].chart.json"))) >= 5
     os.killpg(process.pid, signal.SIGINT)  # as a terminal's Ctrl-C does
     out, err = process.communicate(timeout=60)
     assert process.returncode == 130, err

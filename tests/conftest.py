@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -71,3 +72,18 @@ def _work_in_a_scratch_folder(tmp_path_factory: pytest.TempPathFactory,
     """Every test runs in a scratch folder, so nothing a command writes by default (the
     current folder) lands in the repository."""
     monkeypatch.chdir(tmp_path_factory.mktemp("cwd"))
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _ctrl_c_reaches_the_tests() -> Iterator[None]:
+    """The Ctrl-C tests need SIGINT to reach Python and the commands they start. A shell
+    that runs the suite as a background job (``pytest &`` in a script) starts it with SIGINT
+    ignored, and an ignored signal stays ignored in every process started from it; Python's
+    own handler is put back for the run."""
+    import signal
+
+    previous = signal.getsignal(signal.SIGINT)
+    if previous == signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)

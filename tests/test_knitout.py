@@ -87,6 +87,27 @@ def _fast_protocol_checks() -> Iterator[None]:
         typing._get_protocol_attrs = original_attrs  # type: ignore[attr-defined]
 
 
+@pytest.fixture(scope="module", autouse=True)
+def _loops_hashed_by_their_id() -> Iterator[None]:
+    """A loop on the virtual machine hashes its id, its yarn (which hashes the yarn's
+    properties) and its needle at every set and graph lookup, a quarter of the run. Two loops
+    that are equal have the same id (its ``__eq__`` asks the base loop's, which compares ids),
+    so hashing the id alone, as the base loop does, gives every lookup the same answer;
+    compared on every shipped pattern on both profiles and both fusible methods, the fabric,
+    the loops per course and the warnings are the same."""
+    from knit_graphs.Loop import Loop
+    from virtual_knitting_machine.machine_constructed_knit_graph.Machine_Knit_Loop import (
+        Machine_Knit_Loop,
+    )
+
+    original = Machine_Knit_Loop.__hash__
+    Machine_Knit_Loop.__hash__ = Loop.__hash__  # type: ignore[method-assign]
+    try:
+        yield
+    finally:
+        Machine_Knit_Loop.__hash__ = original  # type: ignore[method-assign]
+
+
 @functools.cache
 def _parser() -> Knitout_Parser:
     return Knitout_Parser()

@@ -2,10 +2,18 @@
 
 from __future__ import annotations
 
+import os
+import sys
 from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+
+# Compiled modules are cached while the suite runs even where the environment says
+# PYTHONDONTWRITEBYTECODE=1 (this machine's does): every command a test starts would compile
+# origaknit's modules from source again, and pytest would rewrite every test module again.
+os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
+sys.dont_write_bytecode = False
 
 ROOT = Path(__file__).resolve().parent.parent
 PATTERNS = ROOT / "patterns"
@@ -87,3 +95,13 @@ def _ctrl_c_reaches_the_tests() -> Iterator[None]:
         signal.signal(signal.SIGINT, signal.default_int_handler)
     yield
     signal.signal(signal.SIGINT, previous)
+
+
+def pytest_terminal_summary(terminalreporter: pytest.TerminalReporter,
+                            config: pytest.Config) -> None:
+    """Say which order the tests ran in (``-q`` hides pytest-randomly's header line), so that
+    a failure that depends on it can be run again in the same order."""
+    seed = getattr(config.option, "randomly_seed", None)
+    if config.pluginmanager.hasplugin("randomly") and isinstance(seed, int):
+        terminalreporter.write_line(f"tests ran in random order: repeat it with -p randomly "
+                                    f"--randomly-seed={seed} (-p no:randomly: file order)")

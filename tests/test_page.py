@@ -23,6 +23,8 @@ from conftest import GAUGE, PATTERNS
 
 BASE = PATTERNS / "preliminary-base.svg"
 IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
+#: under pytest-xdist the page's tests run in one worker, which launches the browser once
+pytestmark = pytest.mark.xdist_group("browser")
 
 
 def compile_page(out: Path, *extra: str, source: Path = BASE) -> tuple[Path, dict]:

@@ -373,22 +373,40 @@ def _tree(folder):
     return sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file())
 
 
-@pytest.fixture
-def project(tmp_path, monkeypatch):
-    """A lab's folder: patterns, charts compiled into out/ and into patterns/, goldens in
-    tests/golden, and an unrelated chart file of the user's in notes/."""
+@pytest.fixture(scope="module")
+def _project_made(tmp_path_factory):
+    """The lab's folder as :func:`project` hands it out, made once for this module's tests."""
+    import os
     import shutil
 
-    root = tmp_path / "lab"
+    root = tmp_path_factory.mktemp("lab-made") / "lab"
     (root / "patterns").mkdir(parents=True)
     for name in ("slash-valley.svg", "horizontal-mountain.svg", "vertical-valley.svg"):
         shutil.copy(PATTERNS / name, root / "patterns" / name)
-    monkeypatch.chdir(root)
-    assert run("compile", "patterns", "-g", "3.2x4.1", "-o", "out", "-q").exit_code == 0
-    assert run("compile", "patterns", "-g", "3.2x4.1", "-o", "patterns", "-q").exit_code == 0
-    assert run("check", "tests/golden", "patterns", "-g", "3.2x4.1", "--update").exit_code == 0
+    here = os.getcwd()
+    os.chdir(root)
+    try:
+        assert run("compile", "patterns", "-g", "3.2x4.1", "-o", "out", "-q").exit_code == 0
+        assert run("compile", "patterns", "-g", "3.2x4.1", "-o", "patterns",
+                   "-q").exit_code == 0
+        assert run("check", "tests/golden", "patterns", "-g", "3.2x4.1",
+                   "--update").exit_code == 0
+    finally:
+        os.chdir(here)
     (root / "notes").mkdir()
     (root / "notes" / "keep.chart.json").write_text("{}")
+    return root
+
+
+@pytest.fixture
+def project(_project_made, tmp_path, monkeypatch):
+    """A lab's folder: patterns, charts compiled into out/ and into patterns/, goldens in
+    tests/golden, and an unrelated chart file of the user's in notes/ (a fresh copy for each
+    test of the one compiled for the module)."""
+    import shutil
+
+    root = shutil.copytree(_project_made, tmp_path / "lab", symlinks=True)
+    monkeypatch.chdir(root)
     return root
 
 
@@ -496,14 +514,14 @@ def _leftovers(folder):
     return [p.name for p in folder.rglob(".*")]
 
 
-@pytest.fixture
-def written(tmp_path):
-    """An output folder holding last run's five outputs of the preliminary base, and a
-    pattern whose outputs differ from them (same stem, another sheet)."""
+@pytest.fixture(scope="module")
+def _outputs_made(tmp_path_factory):
+    """Last run's five outputs of the preliminary base, made once for this module's tests."""
     import shutil
 
-    out = tmp_path / "out"
-    first = tmp_path / "a" / "base.svg"
+    folder = tmp_path_factory.mktemp("written")
+    out = folder / "out"
+    first = folder / "a" / "base.svg"
     first.parent.mkdir()
     shutil.copy(BASE, first)
     assert run("compile", first, "-g", "3.2x4.1", "-f", FORMATS, "-o", out, "-q",
@@ -512,6 +530,17 @@ def written(tmp_path):
     # and files a run does not write are not what these tests are about
     for name in ("base.needles.png", "base.ec1.svg"):
         (out / name).unlink()
+    return out
+
+
+@pytest.fixture
+def written(_outputs_made, tmp_path):
+    """An output folder holding last run's five outputs of the preliminary base (a fresh
+    copy for each test), and a pattern whose outputs differ from them (same stem, another
+    sheet)."""
+    import shutil
+
+    out = shutil.copytree(_outputs_made, tmp_path / "out")
     second = tmp_path / "b" / "base.svg"
     second.parent.mkdir()
     shutil.copy(PATTERNS / "slash-valley.svg", second)

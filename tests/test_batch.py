@@ -132,12 +132,20 @@ def test_missing_gauge_says_where_to_set_it(tmp_path):
     assert result.exit_code == 2 and "origaknit.yaml" in result.output
 
 
-@pytest.fixture
-def golden(tmp_path):
-    folder = tmp_path / "golden"
+@pytest.fixture(scope="module")
+def _goldens_made(tmp_path_factory):
+    """Fresh goldens of every shipped pattern, written once for this module's tests."""
+    folder = tmp_path_factory.mktemp("golden-made") / "golden"
     result = run("check", folder, PATTERNS, "-r", "-g", "3.2x4.1", "--update")
     assert result.exit_code == 0 and "check: 22 new" in result.output
     return folder
+
+
+@pytest.fixture
+def golden(_goldens_made, tmp_path):
+    """A golden folder of every shipped pattern, as check --update writes it (a fresh copy
+    for each test)."""
+    return shutil.copytree(_goldens_made, tmp_path / "golden", symlinks=True)
 
 
 def test_check_passes_on_fresh_goldens(golden):

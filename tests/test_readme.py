@@ -278,4 +278,4 @@ def test_the_set_up_says_how_long_the_tests_take_and_what_they_need():
     setup = section(README.read_text("utf-8"), "Set-up: two commands")
     assert "python -m pip install . && origaknit compile patterns/preliminary-base.svg" in setup
     assert "python -m pip install -e '.[test]' && python -m pytest" in setup
-    assert "about 2 minutes" in setup and "Chromium" in setup
+    assert "about 80 seconds" in setup and "Chromium" in setup

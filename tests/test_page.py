@@ -98,7 +98,7 @@ def test_page_names_every_crease_cell(base_page: tuple[Path, dict]) -> None:
     # every crease cell of the chart is in a run; no panel cell is
     width = data["size"]["stitches"]
     covered = set()
-    runs = data["cells"]["runs"]
+    runs = data["cells"]["index"]
     for start, length, _ in zip(runs[::3], runs[1::3], runs[2::3], strict=True):
         covered.update(range(start, start + length))
     stitches = data["layers"]["stitches"]

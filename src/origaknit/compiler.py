@@ -40,7 +40,7 @@ def check_options(options: CompileOptions) -> None:
         load_rules(options.rules)
     machine = load_machine(options.machine)
     load_convention(options.convention)
-    if any("vbed" in REGISTRY[f].needs for f in options.formats if f in REGISTRY):
+    if any("vbed" in REGISTRY[f].needs for f in options.formats):
         load_vbed(options.vbed)
     if "punchcard" in options.formats and not machine.punchcard_reader:
         raise UsageError(no_card_reader(machine.name))

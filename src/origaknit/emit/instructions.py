@@ -191,6 +191,15 @@ def knitting_steps(plan: Plan, unwritten: Mapping[str, str] | None = None) -> St
     return Steps(parts[0][1], parts[1:], rows, writer._finish()[2:])
 
 
+def laid_needles(plan: Plan, p: Pass, start: int, end: int) -> str:
+    """A block's needles (chart stitches ``start``..``end``) in the order the yarn is laid,
+    from the carriage's side: "R24 to R17"."""
+    if start == end:
+        return plan.needle(start)
+    first, last = (start, end) if p.direction == "right-to-left" else (end, start)
+    return f"{plan.needle(first)} to {plan.needle(last)}"
+
+
 def render_instructions(plan: Plan, *, swatch: bool = False,
                         unwritten: Mapping[str, str] | None = None) -> str:
     """The plan as Markdown; ``swatch`` for a gauge swatch, whose gauge is still to be
@@ -792,8 +801,8 @@ class _Writer:
             for b in p.blocks:
                 extra = {"new": ", new ball: leave a tail", "carry": ", carried",
                          "cut": ", joined again"}.get(b.note, "")
-                out.append(f"  - {self._laid(p, b.start, b.end)}: {YARN_WORDS[b.yarn]} "
-                           f"(ball {b.ball}{extra})")
+                laid = laid_needles(self.plan, p, b.start, b.end)
+                out.append(f"  - {laid}: {YARN_WORDS[b.yarn]} (ball {b.ball}{extra})")
         for op in (op for op in p.operations if op.when == DURING and op not in hand):
             text = self._op(op)
             if text:
@@ -821,14 +830,6 @@ class _Writer:
             out.append("- By hand in this row: " + _counts(p.manual) + ".")
         out.append("")
         return out
-
-    def _laid(self, p: Pass, start: int, end: int) -> str:
-        """A block's needles in the order the yarn is laid, from the carriage's side."""
-        plan = self.plan
-        if start == end:
-            return plan.needle(start)
-        first, last = (start, end) if p.direction == "right-to-left" else (end, start)
-        return f"{plan.needle(first)} to {plan.needle(last)}"
 
     def _summary(self, p: Pass) -> str:
         """The row in one line before its list: its yarns, the balls that start or end, and

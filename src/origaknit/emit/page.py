@@ -26,11 +26,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..knit import chart as C
+from ..knit import provenance
 from ..knit.kinds import FUSIBLE_COLOUR
 from ..knit.kinds import KINDS as STITCH_KINDS
 from ..machine.model import YARN_WORDS
 from ..machine.operations import Cross
-from .instructions import SIDE, knitting_steps
+from .instructions import SIDE, knitting_steps, laid_needles
 
 if TYPE_CHECKING:
     from ..analysis.report import FoldReport
@@ -141,34 +142,20 @@ def _creases(chart: Chart, report: FoldReport | None) -> list[dict[str, Any]]:
 
 
 def _cell_creases(chart: Chart) -> dict[str, list[int]]:
-    """The crease of every cell, as runs ``[start, length, crease]`` over the cells taken row
-    1 first (cells outside every run are panels), and the cells where more than one crease
-    met: ``[cell, crease, cell, crease, ...]``, each cell with each of its creases."""
+    """The crease of every cell, and the claims where creases meet, coded as the chart file
+    codes them (:mod:`origaknit.knit.provenance`), as lists of numbers."""
     if chart.crease_index is None:
-        return {"runs": [], "met": []}
-    flat = chart.crease_index.ravel().astype(np.int64)
-    change = np.flatnonzero(np.diff(flat)) + 1
-    starts = np.concatenate(([0], change))
-    lengths = np.diff(np.concatenate((starts, [flat.size])))
-    values = flat[starts]
-    keep = values >= 0
-    runs = np.stack([starts[keep], lengths[keep], values[keep]], axis=1).ravel().tolist()
-    met: list[int] = []
-    if chart.crease_cells is not None and len(chart.crease_cells[0]):
-        keys, ids = chart.crease_cells
-        pairs = np.unique(np.stack([keys.astype(np.int64), ids.astype(np.int64)], axis=1),
-                          axis=0)
-        cells, counts = np.unique(pairs[:, 0], return_counts=True)
-        shared = np.isin(pairs[:, 0], cells[counts > 1])
-        met = pairs[shared].ravel().tolist()
-    return {"runs": runs, "met": met}
+        return {"index": [], "claims": []}
+    return {"index": provenance.index_runs(chart.crease_index).tolist(),
+            "claims": provenance.claim_exceptions(chart.crease_index, chart.crease_cells)}
 
 
 def _row(plan: Plan, p: Pass, head: list[str], lines: list[str]) -> dict[str, Any]:
     """One row's facts for the page: what the knitter reads first, large."""
     order = sorted(p.blocks, key=lambda b: b.start if p.direction == "right-to-left"
                    else -b.end)
-    yarns = [{"ball": b.ball, "yarn": _yarn_words(b.yarn), "needles": _laid(plan, p, b),
+    yarns = [{"ball": b.ball, "yarn": _yarn_words(b.yarn),
+              "needles": laid_needles(plan, p, b.start, b.end),
               "ends": plan.needle(b.end if p.direction == "right-to-left" else b.start),
               "note": b.note or None} for b in order]
     kinds = {op.kind for op in p.operations}
@@ -177,10 +164,8 @@ def _row(plan: Plan, p: Pass, head: list[str], lines: list[str]) -> dict[str, An
         "row": p.row,
         "rc": [p.row - 1, p.row],
         "carriage": head[0],
-        "kind": p.carriage,
         "from": SIDE[p.start_side],
         "to": SIDE[p.end_side],
-        "direction": p.direction,
         "settings": head[1:],
         "yarn": _yarn_words(p.yarn) if p.carriage == "main" else None,
         "yarns": yarns,
@@ -190,7 +175,6 @@ def _row(plan: Plan, p: Pass, head: list[str], lines: list[str]) -> dict[str, An
         "change": "change_carriage" in kinds,
         "selection_row": p.selection_row,
         "cam": p.settings.cam if p.settings is not None else None,
-        "in_work": [plan.needle(hi), plan.needle(lo)],
         "span": [lo, hi],
         "seconds": round(p.seconds, 1),
         "summary": _inline(lines[0].strip("*")) if lines else "",
@@ -200,15 +184,6 @@ def _row(plan: Plan, p: Pass, head: list[str], lines: list[str]) -> dict[str, An
 
 def _yarn_words(yarn: str | None) -> str:
     return YARN_WORDS.get(yarn or "main", yarn or "main")
-
-
-def _laid(plan: Plan, p: Pass, block: Any) -> str:
-    """A block's needles in the order the yarn is laid, from the carriage's side."""
-    if block.start == block.end:
-        return plan.needle(block.start)
-    first, last = ((block.start, block.end) if p.direction == "right-to-left"
-                   else (block.end, block.start))
-    return f"{plan.needle(first)} to {plan.needle(last)}"
 
 
 _BOLD = re.compile(r"\*\*(.+?)\*\*")

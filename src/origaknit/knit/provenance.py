@@ -25,41 +25,48 @@ def _ints(text: str) -> np.ndarray:
     return np.array(text.split(), dtype=np.int64) if text.strip() else np.zeros(0, np.int64)
 
 
-def encode(index: np.ndarray, cells: tuple[np.ndarray, np.ndarray] | None,
-           sources: tuple[str, ...], lines: tuple[tuple[float, float, float, float, str], ...],
-           claimed: np.ndarray | None, kept: np.ndarray | None) -> dict[str, Any]:
-    """The chart file's ``creases`` section."""
+def index_runs(index: np.ndarray) -> np.ndarray:
+    """The crease of each cell as runs ``start length crease`` over the cells taken row 1
+    first, flattened; cells in no run are panels (crease -1)."""
     flat = index.ravel().astype(np.int64)
     starts = np.concatenate(([0], np.flatnonzero(np.diff(flat)) + 1))
     lengths = np.diff(np.concatenate((starts, [flat.size])))
     values = flat[starts]
     keep = values >= 0
-    runs = np.stack([starts[keep], lengths[keep], values[keep]], axis=1).ravel()
-    exceptions: list[int] = []
+    return np.stack([starts[keep], lengths[keep], values[keep]], axis=1).ravel()
+
+
+def claim_exceptions(index: np.ndarray, cells: tuple[np.ndarray, np.ndarray] | None
+                     ) -> list[int]:
+    """The claims on each cell where they are not just the cell's own crease, flattened as
+    ``cell count crease...`` by cell: cells where creases meet, cells claimed by another
+    crease than the one that made them, and crease cells no rule claimed (count 0)."""
+    flat = index.ravel().astype(np.int64)
     keys = ids = np.zeros(0, np.int64)
     if cells is not None:
         keys, ids = (np.asarray(a, np.int64) for a in cells)
-    claimed_cells = set()
-    if len(keys):
-        bounds = np.flatnonzero(np.diff(keys)) + 1
-        for start, end in zip(np.concatenate(([0], bounds)).tolist(),
-                              np.concatenate((bounds, [len(keys)])).tolist(), strict=True):
-            key = int(keys[start])
-            claimed_cells.add(key)
-            group = ids[start:end].tolist()
-            if group != [int(flat[key])]:
-                exceptions += [key, len(group), *group]
-    for key in np.flatnonzero(flat >= 0).tolist():  # a crease cell no rule claimed
-        if key not in claimed_cells:
-            exceptions += [key, 0]
+    unique, first, counts = np.unique(keys, return_index=True, return_counts=True)
+    plain = (counts == 1) & (ids[first] == flat[unique]) if len(keys) else np.zeros(0, bool)
+    listed = {int(k): ids[f:f + n].tolist() for k, f, n in
+              zip(unique[~plain].tolist(), first[~plain].tolist(), counts[~plain].tolist(),
+                  strict=True)}
+    for key in np.setdiff1d(np.flatnonzero(flat >= 0), unique).tolist():
+        listed[int(key)] = []  # a crease cell no rule claimed
+    return [n for key in sorted(listed) for n in (key, len(listed[key]), *listed[key])]
+
+
+def encode(index: np.ndarray, cells: tuple[np.ndarray, np.ndarray] | None,
+           sources: tuple[str, ...], lines: tuple[tuple[float, float, float, float, str], ...],
+           claimed: np.ndarray | None, kept: np.ndarray | None) -> dict[str, Any]:
+    """The chart file's ``creases`` section."""
     return {
         "sources": list(sources),
         "lines": [f"{x1:.3f} {y1:.3f} {x2:.3f} {y2:.3f} {letter}"
                   for x1, y1, x2, y2, letter in lines],
         "claimed": _text(claimed if claimed is not None else []),
         "kept": _text(kept if kept is not None else []),
-        "index": _text(runs),
-        "claims": _text(exceptions),
+        "index": _text(index_runs(index)),
+        "claims": _text(claim_exceptions(index, cells)),
     }
 
 

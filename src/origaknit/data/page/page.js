@@ -287,13 +287,17 @@
   var geo = {cw: 0, ch: 0};
   var creaseOf = new Int32Array(W * H).fill(-1);
   (function () {
-    var runs = D.cells.runs;
+    var runs = D.cells.index;
     for (var k = 0; k < runs.length; k += 3) creaseOf.fill(runs[k + 2], runs[k], runs[k] + runs[k + 1]);
   })();
+  // the claims where they are not just the cell's own crease: "cell count crease..."
   var met = {};
   (function () {
-    var m = D.cells.met;
-    for (var k = 0; k < m.length; k += 2) (met[m[k]] || (met[m[k]] = [])).push(m[k + 1]);
+    var m = D.cells.claims, k = 0;
+    while (k < m.length) {
+      met[m[k]] = m.slice(k + 2, k + 2 + m[k + 1]);
+      k += 2 + m[k + 1];
+    }
   })();
   function colourOf(cell) {
     var s = S[cell];

@@ -60,18 +60,34 @@ FORMATS: tuple[Format, ...] = (
     Format("html", ".knit.html", "page:page_file", "knitting page",
            needs=("plan", "report")),
 )
-REGISTRY: dict[str, Format] = {f.name: f for f in FORMATS}
-#: format name -> file suffix after the stem
-SUFFIXES: dict[str, str] = {f.name: f.suffix for f in FORMATS}
+#: The tables every reader takes from FORMATS, filled in place by :func:`_derive` (so that a
+#: module holding one sees a format registered later): name -> format, name -> file suffix
+#: after the stem, format -> the formats that always come with it, and the formats a pattern
+#: may not be able to make.
+REGISTRY: dict[str, Format] = {}
+SUFFIXES: dict[str, str] = {}
+COMPANIONS: dict[str, tuple[str, ...]] = {}
+OPTIONAL: list[str] = []
 #: ``--png-proportions``: square cells (easy to count), or cells as wide and tall as a stitch
 #: and a row at the gauge, which draws the piece as it comes off the machine
 PROPORTIONS = ("square", "gauge")
-#: formats that always come with another file
-COMPANIONS: dict[str, tuple[str, ...]] = {
-    f.name: tuple(c.name for c in FORMATS if c.companion_of == f.name)
-    for f in FORMATS if any(c.companion_of == f.name for c in FORMATS)}
-#: formats a pattern may not be able to make
-OPTIONAL: list[str] = [f.name for f in FORMATS if f.optional]
+
+
+def _derive() -> None:
+    REGISTRY.clear()
+    REGISTRY.update((f.name, f) for f in FORMATS)
+    SUFFIXES.clear()
+    SUFFIXES.update((f.name, f.suffix) for f in FORMATS)
+    COMPANIONS.clear()
+    for f in FORMATS:
+        if f.companion_of is not None:
+            COMPANIONS[f.companion_of] = (*COMPANIONS.get(f.companion_of, ()), f.name)
+    OPTIONAL[:] = [f.name for f in FORMATS if f.optional]
+
+
+_derive()
+#: the formats origaknit ships, which unregister leaves
+_SHIPPED = frozenset(REGISTRY)
 
 
 def register(fmt: Format) -> None:
@@ -82,25 +98,16 @@ def register(fmt: Format) -> None:
     if fmt.name in REGISTRY:
         raise UsageError(f"format {fmt.name} is already registered")
     FORMATS = (*FORMATS, fmt)
-    REGISTRY[fmt.name] = fmt
-    SUFFIXES[fmt.name] = fmt.suffix
-    if fmt.companion_of is not None:
-        COMPANIONS[fmt.companion_of] = (*COMPANIONS.get(fmt.companion_of, ()), fmt.name)
-    if fmt.optional:
-        OPTIONAL.append(fmt.name)
+    _derive()
 
 
 def unregister(name: str) -> None:
     """Remove a format :func:`register` added (the shipped ones stay)."""
     global FORMATS
-    fmt = REGISTRY.pop(name)
+    if name in _SHIPPED or name not in REGISTRY:
+        raise UsageError(f"format {name} was not added by register()")
     FORMATS = tuple(f for f in FORMATS if f.name != name)
-    SUFFIXES.pop(name, None)
-    if fmt.companion_of is not None:
-        COMPANIONS[fmt.companion_of] = tuple(c for c in COMPANIONS[fmt.companion_of]
-                                             if c != name)
-    if name in OPTIONAL:
-        OPTIONAL.remove(name)
+    _derive()
 
 
 def public_formats() -> list[str]:
